@@ -11,6 +11,8 @@ WASM_PACK_VERSION=0.15.1
 WASM_BINDGEN_VERSION=0.2.130
 NODE_MAJOR_MIN=20
 CHROMIUM="${STANCELAB_CHROMIUM:-/usr/bin/chromium}"
+# The Python companion's venv (scripts/setup.sh --browser makes it; kept out of the work tree).
+COMPANION_VENV="${STANCELAB_COMPANION_VENV:-$HOME/.cache/stancelab/companion-venv}"
 
 export PATH="$HOME/.cargo/bin:$STANCELAB_ROOT/node_modules/.bin:$PATH"
 

@@ -2,7 +2,8 @@
 # Installs what the build and the tests need on a fresh machine; skips what is already there.
 #
 #   ./scripts/setup.sh            Rust wasm target, wasm-pack, wasm-bindgen CLI, Node packages
-#   ./scripts/setup.sh --browser  ... and Chromium for the browser test (apt-get)
+#   ./scripts/setup.sh --browser  ... and Chromium for the browser tests (apt-get), and the
+#                                 Python companion's venv (pip)
 #   ./scripts/setup.sh --check    only report what is missing; exit 1 if anything is
 #
 # Pins live in scripts/lib.sh. First run on a fresh machine: about 6 min of cargo installs.
@@ -91,6 +92,28 @@ if [ "$want_browser" = 1 ] && [ ! -x "$CHROMIUM" ]; then
     as_root apt-get update -qq
     as_root apt-get install -y -qq chromium >/dev/null
     [ -x "$CHROMIUM" ] || die "chromium was installed but $CHROMIUM is missing; set STANCELAB_CHROMIUM"
+  fi
+fi
+
+# --- Python companion (companion/, tested with the browser) -------------------------------
+# A venv outside the work tree (pip install -r companion/requirements.txt), rebuilt when the
+# requirements or the Python change.
+if [ "$want_browser" = 1 ]; then
+  venv="$COMPANION_VENV"
+  venv_stamp="$venv/.stancelab-installed"
+  want_venv="$(sha256sum <companion/requirements.txt | cut -d' ' -f1) $(python3 --version 2>&1)"
+  if [ "$(cat "$venv_stamp" 2>/dev/null)" != "$want_venv" ]; then
+    missing+=("companion venv ($venv)")
+    if [ "$check_only" = 0 ]; then
+      have python3 || die "python3 is needed for the companion: install Python 3.10 or newer"
+      log "installing the companion's Python packages into $venv"
+      python3 -m venv "$venv" 2>/dev/null || {
+        as_root apt-get install -y -qq python3-venv >/dev/null
+        python3 -m venv "$venv"
+      }
+      "$venv/bin/pip" install --quiet --disable-pip-version-check -r companion/requirements.txt
+      printf '%s' "$want_venv" >"$venv_stamp"
+    fi
   fi
 fi
 

@@ -52,8 +52,18 @@ stage_check_js() {
 }
 stage_test_node() { node --test tests/node/; }
 stage_test_browser() { node --test tests/browser/; }
+# The Python companion: its unit tests (bad input, colours) and, in headless Chromium, the
+# viser page on two documents `stancelab export` writes of the example trial.
+stage_test_companion() {
+  local bin="${CARGO_TARGET_DIR:-target}/debug/stancelab" example=test-output/companion/example.dem.results.json
+  cargo build -p stancelab-cli
+  mkdir -p test-output/companion
+  "$bin" export examples/synthetic.stlb --out "$example" >/dev/null
+  STANCELAB="$bin" STANCELAB_RESULTS_EXAMPLE="$example" "$COMPANION_VENV/bin/python" -m unittest discover -s companion/tests
+  STANCELAB="$bin" STANCELAB_COMPANION_PYTHON="$COMPANION_VENV/bin/python" node --test tests/companion/
+}
 
-STAGES=(fmt clippy doc check-wasm32 test-native test-wasm build-wasm check-js test-node test-browser)
+STAGES=(fmt clippy doc check-wasm32 test-native test-wasm build-wasm check-js test-node test-browser test-companion)
 
 if [ "${1:-}" = --list ]; then
   printf '%s\n' "${STAGES[@]}"

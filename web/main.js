@@ -1,89 +1,291 @@
-// Entry point of the viewer: loads the wasm package, then fills the page.
-// Views live in their own modules (pressure_map.js now; timeline, charts and stats later).
+// Entry point of the viewer: loads the wasm package, wires the views (one module each:
+// loader, timeline, maps, legend, model panel, statistics, charts, export, tabs) to the open
+// trial, and opens the first shipped example.
 
-import init, { DefaultStance, mesh_area, version } from '../pkg/stancelab_wasm.js';
-import { drawColourScale, drawPressureMap } from './pressure_map.js';
+import init, * as wasm from '../pkg/stancelab_wasm.js';
+import { Charts } from './charts.js';
+import { canvasPng, download, seriesCsv, stem } from './export.js';
+import { drawLegend, niceMaxKpa } from './legend.js';
+import { EXAMPLES, Loader } from './loader.js';
+import { MapsView } from './maps.js';
+import { ModelPanel } from './model_panel.js';
+import { StanceSession } from './session.js';
+import { showStatistics, statisticsCsv } from './stats_table.js';
+import { setUpTabs } from './tabs.js';
+import { Timeline } from './timeline.js';
 
-/** Top of the colour scale, kPa: above the ~400 kPa peak of the mun104 mean peak-pressure template. */
-const SCALE_MAX_KPA = 600;
+/** Longest side of a map on screen, CSS pixels (three maps and the legend fit 1000 px). */
+const MAP_LONG_SIDE_PX = 420;
 
 /**
- * A 0.1 m x 0.25 m rectangle (about a sole's footprint) as two triangles: expected area
- * 0.025 m2, computed by the wasm core.
- */
-const TEST_MESH = {
-  positionsM: new Float64Array([0, 0, 0, 0.1, 0, 0, 0.1, 0.25, 0, 0, 0.25, 0]),
-  triangles: new Uint32Array([0, 1, 2, 0, 2, 3]),
-};
-
-/**
+ * @template {HTMLElement} T
  * @param {string} id
- * @returns {HTMLElement}
+ * @param {new (...args: any[]) => T} type
+ * @returns {T}
  */
-function element(id) {
+function element(id, type) {
   const found = document.getElementById(id);
-  if (found === null) throw new Error(`the page has no element #${id}`);
+  if (!(found instanceof type)) throw new Error(`the page has no ${type.name} #${id}`);
   return found;
+}
+const byId = (/** @type {string} */ id) => element(id, HTMLElement);
+const canvas = (/** @type {string} */ id) => element(id, HTMLCanvasElement);
+
+/** The page's state and views; `window.stancelab` in the page, for tests and the benchmark. */
+class Viewer {
+  constructor() {
+    /** @type {StanceSession | null} */
+    this.session = null;
+    this.frame = 0;
+    this.lastApplyMs = { simulateAndCompare: 0, redraw: 0, total: 0 };
+    this.maps = new MapsView(
+      { measured: canvas('map-measured'), simulated: canvas('map-simulated'), difference: canvas('map-difference') },
+      (cell) => this.showHover(cell),
+    );
+    this.timeline = new Timeline(
+      {
+        slider: element('frame', HTMLInputElement),
+        play: element('play', HTMLButtonElement),
+        speed: element('speed', HTMLSelectElement),
+        timeMs: byId('time-ms'),
+        percent: byId('time-percent'),
+        frameLabel: byId('frame-label'),
+        instants: byId('instants'),
+      },
+      (frame) => this.drawFrame(frame),
+    );
+    this.charts = new Charts(byId('charts'), (frame) => this.timeline.seek(frame));
+    this.modelPanel = new ModelPanel(element('model-form', HTMLFormElement), byId('model-status'), {
+      defaultModel: (kind) => wasm.defaultModel(kind),
+      apply: async (model) => this.applyModel(model),
+    });
+    this.loader = new Loader(
+      {
+        file: element('file', HTMLInputElement),
+        example: element('example', HTMLSelectElement),
+        openExample: element('open-example', HTMLButtonElement),
+        dropZone: byId('drop-zone'),
+        npyForm: element('npy-form', HTMLFormElement),
+        npyFile: byId('npy-file'),
+        npyCancel: element('npy-cancel', HTMLButtonElement),
+        error: byId('load-error'),
+      },
+      async (bytes, fileName, importOptions) => this.open(bytes, fileName, { importOptions }),
+    );
+    const regions = element('regions', HTMLSelectElement);
+    regions.addEventListener('change', () => this.showRegions());
+    for (const [id, key] of /** @type {const} */ ([['show-peaks', 'showPeaks'], ['show-cop', 'showCop']])) {
+      const box = element(id, HTMLInputElement);
+      box.addEventListener('change', () => {
+        this.maps[key] = box.checked;
+        this.redraw();
+      });
+    }
+    element('stance', HTMLSelectElement).addEventListener('change', (event) => {
+      const session = this.session;
+      if (session === null) return;
+      const stance = Number(/** @type {HTMLSelectElement} */ (event.target).value);
+      void this.open(session.bytes, session.fileName, { ...session.options, stance }).catch((error) =>
+        this.loader.showError(session.fileName, error),
+      );
+    });
+    this.wireExports();
+    setUpTabs(byId('tabs'), {
+      wasm,
+      session: () => this.session,
+      getTrialBytes: async () => {
+        const session = this.session;
+        // A copy: a view may transfer it to a worker, which would detach the page's own bytes.
+        return session === null ? null : { bytes: session.bytes.slice(), fileName: session.fileName, model: session.model };
+      },
+      onModel: (model) => {
+        this.modelPanel.show(model);
+        this.modelPanel.settled = new Promise((resolve) => resolve(this.applyModel(model))).then(
+          (ms) => {
+            this.modelPanel.status.textContent = `Model from another view, simulated and compared in ${Number(ms).toFixed(0)} ms.`;
+          },
+          (error) => {
+            if (this.session !== null) this.modelPanel.show(this.session.model);
+            this.modelPanel.status.textContent = `Not applied, the previous model stays: ${error instanceof Error ? error.message : String(error)}`;
+          },
+        );
+      },
+    });
+  }
+
+  /**
+   * Opens a trial; on an error throws and keeps the open one.
+   * @param {Uint8Array} bytes
+   * @param {string} fileName
+   * @param {import('./session.js').OpenOptions} options
+   */
+  async open(bytes, fileName, options) {
+    const model = this.session?.options.model;
+    const next = StanceSession.open(bytes, fileName, { model, ...options });
+    this.session?.free();
+    this.session = next;
+    byId('trial-file').textContent = fileName;
+    byId('trial-format').textContent = String(next.info?.format ?? '–');
+    byId('trial-side').textContent = next.side;
+    byId('trial-drive').textContent = next.drive === 'force_plate' ? 'force plate (load-driven)' : 'pressure total load and centre (load-driven)';
+    byId('trial-registration').textContent = next.registration;
+    const stance = element('stance', HTMLSelectElement);
+    stance.replaceChildren(
+      ...next.stances.map(
+        (s, i) => new Option(`${i + 1}: ${(s.start_s * 1e3).toFixed(0)}–${(s.end_s * 1e3).toFixed(0)} ms${s.complete ? '' : ' (incomplete)'}`, String(i)),
+      ),
+    );
+    stance.value = String(next.stanceIndex);
+    byId('notes').replaceChildren(
+      ...next.notes.map((note) => {
+        const li = document.createElement('li');
+        li.textContent = note;
+        return li;
+      }),
+    );
+    this.frame = 0; // the previous trial's frame may not exist in this one
+    const cellPx = Math.max(2, MAP_LONG_SIDE_PX / Math.max(next.rows, next.cols));
+    this.maps.setGrid({ rows: next.rows, cols: next.cols, anteriorCells: next.anteriorCells() }, cellPx);
+    this.showRegions();
+    this.modelPanel.show(next.model);
+    this.showResults();
+    this.timeline.setStance(next.timesS, next.instants);
+    const ms = next.instants.find((i) => i.name === 'MS');
+    this.timeline.seek(ms?.frame ?? 0);
+  }
+
+  /**
+   * Re-simulates the open trial with `model`, redraws, and returns the time taken (ms).
+   * @param {object} model
+   */
+  applyModel(model) {
+    const session = this.session;
+    if (session === null) throw new Error('no trial is open');
+    const start = performance.now();
+    session.setModel(model);
+    const simulated = performance.now();
+    this.showResults();
+    this.redraw();
+    const end = performance.now();
+    /** Where the last model change's time went, ms (the benchmark reads it). */
+    this.lastApplyMs = { simulateAndCompare: simulated - start, redraw: end - simulated, total: end - start };
+    return end - start;
+  }
+
+  /** Scale, legend, statistics and charts of the current results. */
+  showResults() {
+    const session = this.session;
+    if (session === null) return;
+    this.maps.maxKpa = niceMaxKpa(session.maxKpa);
+    this.maps.differenceLimitKpa = niceMaxKpa(session.maxAbsDifferenceKpa);
+    drawLegend(
+      {
+        pressure: canvas('legend-pressure'),
+        pressureTicks: byId('legend-pressure-ticks'),
+        difference: canvas('legend-difference'),
+        differenceTicks: byId('legend-difference-ticks'),
+      },
+      this.maps.maxKpa,
+      this.maps.differenceLimitKpa,
+    );
+    showStatistics(element('stats-table', HTMLTableElement), byId('stats-summary'), session.statistics, (frame) =>
+      this.timeline.seek(frame - session.first),
+    );
+    this.charts.setSeries(session.series);
+    this.charts.setFrame(this.frame);
+  }
+
+  showRegions() {
+    const scheme = element('regions', HTMLSelectElement).value;
+    this.maps.setRegions(this.session?.regions[scheme] ?? null);
+    this.redraw();
+  }
+
+  redraw() {
+    this.drawFrame(this.frame);
+  }
+
+  /** The scrubbing path: three maps and the chart cursors. @param {number} frame stance frame */
+  drawFrame(frame) {
+    const session = this.session;
+    if (session === null) return;
+    this.frame = frame;
+    this.maps.draw(session.frame(frame));
+    this.charts.setFrame(frame);
+  }
+
+  /** @param {{ row: number, col: number } | null} cell */
+  showHover(cell) {
+    const hover = byId('hover');
+    const session = this.session;
+    if (cell === null || session === null) {
+      hover.textContent = 'Point at a map, or focus one and use the arrow keys, for a cell’s values.';
+      return;
+    }
+    const index = cell.row * session.cols + cell.col;
+    const { measured, simulated } = session.frame(this.frame);
+    const m = measured[index];
+    const s = simulated[index];
+    const region = (/** @type {string} */ scheme) => {
+      const { labels, names } = session.regions[scheme];
+      const label = labels[index];
+      return label > 0 ? names[label - 1] : 'outside';
+    };
+    hover.textContent = `row ${cell.row}, column ${cell.col}: measured ${m.toFixed(1)} kPa, simulated ${s.toFixed(1)} kPa, difference ${(s - m).toFixed(1)} kPa; region ${region('subarea')} (${region('fine')})`;
+  }
+
+  wireExports() {
+    const name = () => stem(this.session?.fileName ?? 'trial');
+    element('export-png', HTMLButtonElement).addEventListener('click', async () => {
+      download(await canvasPng(this.maps.composite()), `${name()}_maps_frame${this.frame}.png`);
+    });
+    element('export-stats-csv', HTMLButtonElement).addEventListener('click', () => {
+      if (this.session === null) return;
+      download(new Blob([statisticsCsv(this.session.statistics)], { type: 'text/csv' }), `${name()}_statistics.csv`);
+    });
+    element('export-series-csv', HTMLButtonElement).addEventListener('click', () => {
+      if (this.session === null) return;
+      download(new Blob([this.seriesCsv()], { type: 'text/csv' }), `${name()}_series.csv`);
+    });
+    element('export-json', HTMLButtonElement).addEventListener('click', () => {
+      if (this.session === null) return;
+      download(new Blob([this.session.resultsJson()], { type: 'application/json' }), `${name()}_results.json`);
+    });
+  }
+
+  /** The chart series as CSV, snake_case headers with units. */
+  seriesCsv() {
+    const s = this.session?.series;
+    if (s === undefined) return '';
+    return seriesCsv({
+      time_ms: s.timeMs,
+      measured_force_n: s.measuredForceN,
+      simulated_force_n: s.simulatedForceN,
+      measured_peak_kpa: s.measuredPeakKpa,
+      simulated_peak_kpa: s.simulatedPeakKpa,
+      measured_contact_area_cm2: s.measuredAreaCm2,
+      simulated_contact_area_cm2: s.simulatedAreaCm2,
+      measured_cop_ap_mm: s.measuredCopApMm,
+      simulated_cop_ap_mm: s.simulatedCopApMm,
+      measured_cop_ml_mm: s.measuredCopMlMm,
+      simulated_cop_ml_mm: s.simulatedCopMlMm,
+    });
+  }
 }
 
 async function main() {
   await init(); // fetches ../pkg/stancelab_wasm_bg.wasm next to the JS module
-  element('version').textContent = version();
-  element('mesh-area').textContent = mesh_area(TEST_MESH.positionsM, TEST_MESH.triangles).toFixed(6);
-  element('scale-max-kpa').textContent = String(SCALE_MAX_KPA);
-  const scale = element('colour-scale');
-  if (!(scale instanceof HTMLCanvasElement)) throw new Error('#colour-scale is not a canvas');
-  drawColourScale(scale, SCALE_MAX_KPA);
-  showDefaultStance();
-  element('status').textContent = 'Ready.';
+  byId('version').textContent = wasm.version();
+  const viewer = new Viewer();
+  /** @type {any} */ (window).stancelab = { viewer, wasm };
+  await viewer.loader.openUrl(EXAMPLES[0].url);
+  if (viewer.session === null) throw new Error(byId('load-error').textContent ?? 'the example did not open');
+  byId('status').textContent = 'Ready.';
   document.body.dataset.state = 'ready';
-}
-
-/** Stiffness per unit area (Pa/m) and dissipation (s/m) of the default stance. */
-const DEFAULT_LAW = { stiffnessPaPerM: 4e7, dissipationSPerM: 0.3 };
-/** Numbers per frame in DefaultStance.summary(): t, fz, cop x, cop y, area, peak. */
-const SUMMARY_STRIDE = 6;
-
-/** Simulates the default stance in wasm and wires the frame slider to its maps. */
-function showDefaultStance() {
-  const stance = new DefaultStance('right', DEFAULT_LAW.stiffnessPaPerM, DEFAULT_LAW.dissipationSPerM);
-  const summary = stance.summary();
-  const frames = stance.frameCount;
-  const slider = element('frame');
-  const canvas = element('pressure-map');
-  if (!(slider instanceof HTMLInputElement) || !(canvas instanceof HTMLCanvasElement)) {
-    throw new Error('#frame must be an input and #pressure-map a canvas');
-  }
-  // One canvas pixel block per cell, the map's aspect ratio.
-  canvas.width = stance.cols * 10;
-  canvas.height = stance.rows * 10;
-  slider.max = String(frames - 1);
-  const duration = summary[(frames - 1) * SUMMARY_STRIDE];
-  const show = () => {
-    const k = Number(slider.value);
-    const row = summary.subarray(k * SUMMARY_STRIDE, (k + 1) * SUMMARY_STRIDE);
-    // The grid's rows run along lab y; draw lab +y (medial of the right foot) at the top.
-    const map = stance.pressureMapKpa(k);
-    const flipped = new Float32Array(map.length);
-    for (let r = 0; r < stance.rows; r += 1) {
-      flipped.set(map.subarray(r * stance.cols, (r + 1) * stance.cols), (stance.rows - 1 - r) * stance.cols);
-    }
-    drawPressureMap(canvas, flipped, stance.rows, stance.cols, SCALE_MAX_KPA, { thresholdKpa: 0 });
-    element('frame-time').textContent = (row[0] * 1e3).toFixed(0);
-    element('frame-percent').textContent = ((100 * row[0]) / duration).toFixed(0);
-    element('frame-force').textContent = row[1].toFixed(1);
-    element('frame-peak').textContent = (row[5] / 1e3).toFixed(1);
-    element('frame-area').textContent = (row[4] * 1e4).toFixed(1);
-    canvas.dataset.frame = String(k);
-    canvas.dataset.forceN = row[1].toFixed(6);
-  };
-  slider.value = String(Math.round((frames - 1) / 2));
-  slider.addEventListener('input', show);
-  show();
 }
 
 main().catch((/** @type {unknown} */ error) => {
   document.body.dataset.state = 'error';
-  element('status').textContent = `Could not start: ${error instanceof Error ? error.message : String(error)}`;
+  byId('status').textContent = `Could not start: ${error instanceof Error ? error.message : String(error)}`;
   console.error(error);
 });

@@ -108,3 +108,90 @@ export function drawColourScale(canvas, maxKpa, style = {}) {
   const ramp = Float64Array.from({ length: steps }, (_, i) => (i / (steps - 1)) * maxKpa);
   drawPressureMap(canvas, ramp, 1, steps, maxKpa, { ...style, thresholdKpa: -Infinity });
 }
+
+/**
+ * A colour table packed as one RGBA pixel per entry, for writing straight into the
+ * `Uint32Array` view of an `ImageData` (the bytes are laid out as the image's, so this works
+ * whatever the platform's byte order).
+ * @param {(t: number) => string} interpolate a d3 interpolator
+ * @param {number} [size]
+ * @returns {Uint32Array} `size` pixels, opaque
+ */
+export function packedTable(interpolate = interpolateViridis, size = TABLE_SIZE) {
+  const rgb3 = colourTable(interpolate, size);
+  const rgba = new Uint8Array(size * 4);
+  for (let i = 0; i < size; i += 1) {
+    rgba[i * 4] = rgb3[i * 3];
+    rgba[i * 4 + 1] = rgb3[i * 3 + 1];
+    rgba[i * 4 + 2] = rgb3[i * 3 + 2];
+    rgba[i * 4 + 3] = 255;
+  }
+  return new Uint32Array(rgba.buffer);
+}
+
+/**
+ * Writes one pixel per cell of a pressure map into `pixels` (the `Uint32Array` view of an
+ * `ImageData` of cols x rows) and returns the index of the highest cell (-1 when none is
+ * above the threshold). One pass over the values, nothing allocated: the scrubbing path.
+ * @param {Uint32Array} pixels rows x cols pixels, written in full
+ * @param {ArrayLike<number>} values rows x cols pressures in any unit
+ * @param {number} kpaPerUnit multiplier from the values' unit to kPa (1e-3 for Pa)
+ * @param {number} maxKpa pressure drawn with the top colour; higher is clamped
+ * @param {Uint32Array} table from {@link packedTable}
+ * @param {number} [thresholdKpa] cells at or below it, and NaN, are transparent
+ * @returns {number}
+ */
+export function fillPressurePixels(pixels, values, kpaPerUnit, maxKpa, table, thresholdKpa = 0) {
+  const top = table.length - 1;
+  const toEntry = (kpaPerUnit * top) / maxKpa;
+  const threshold = thresholdKpa / kpaPerUnit;
+  let peakCell = -1;
+  let peak = threshold;
+  const n = Math.min(pixels.length, values.length);
+  for (let cell = 0; cell < n; cell += 1) {
+    const value = values[cell];
+    if (!(value > threshold)) {
+      pixels[cell] = 0;
+      continue;
+    }
+    if (value > peak) {
+      peak = value;
+      peakCell = cell;
+    }
+    const entry = value * toEntry + 0.5;
+    pixels[cell] = table[entry < top ? entry | 0 : top];
+  }
+  return peakCell;
+}
+
+/**
+ * Writes the difference `simulated - measured` of two maps into `pixels` with a diverging
+ * table centred on zero (entry `top / 2`); cells unloaded in both maps are transparent.
+ * @param {Uint32Array} pixels rows x cols pixels, written in full
+ * @param {ArrayLike<number>} simulated rows x cols pressures
+ * @param {ArrayLike<number>} measured rows x cols pressures, the same unit
+ * @param {number} kpaPerUnit multiplier from the values' unit to kPa
+ * @param {number} limitKpa difference drawn with either end colour; larger is clamped
+ * @param {Uint32Array} table diverging table from {@link packedTable}, low end = negative
+ * @param {number} [thresholdKpa] a cell is drawn when either map is above it
+ */
+export function fillDifferencePixels(pixels, simulated, measured, kpaPerUnit, limitKpa, table, thresholdKpa = 0) {
+  const top = table.length - 1;
+  const half = top / 2;
+  const toEntry = (kpaPerUnit * half) / limitKpa;
+  const threshold = thresholdKpa / kpaPerUnit;
+  const n = Math.min(pixels.length, simulated.length, measured.length);
+  for (let cell = 0; cell < n; cell += 1) {
+    const s = simulated[cell];
+    const m = measured[cell];
+    const sOk = s > threshold;
+    const mOk = m > threshold;
+    if (!sOk && !mOk) {
+      pixels[cell] = 0;
+      continue;
+    }
+    let entry = half + ((sOk ? s : 0) - (mOk ? m : 0)) * toEntry + 0.5;
+    entry = entry < 0 ? 0 : entry > top ? top : entry;
+    pixels[cell] = table[entry | 0];
+  }
+}

@@ -16,8 +16,15 @@ export const OUTPUT_DIR = join(REPO_ROOT, 'test-output');
 
 const CHROMIUM = process.env.STANCELAB_CHROMIUM ?? '/usr/bin/chromium';
 
-/** Flags for a quiet headless run that touches no network service. */
-const CHROMIUM_ARGS = [
+/**
+ * The directory served as the site root: the repository, or STANCELAB_SERVE_ROOT (a tree with
+ * web/, examples/ and another build of pkg/, e.g. while pkg/ itself is being rebuilt).
+ */
+export const SERVE_ROOT = process.env.STANCELAB_SERVE_ROOT ?? REPO_ROOT;
+
+/** Flags for a quiet headless run that touches no network service (also used by bench/). */
+
+export const CHROMIUM_ARGS = [
   '--headless',
   '--no-sandbox',
   '--disable-gpu',
@@ -39,12 +46,12 @@ export async function openBrowser() {
     throw new Error(`${CHROMIUM} is missing: run ./scripts/setup.sh --browser (or set STANCELAB_CHROMIUM)`);
   }
   for (const built of ['pkg/stancelab_wasm_bg.wasm', 'web/vendor/d3-scale-chromatic']) {
-    if (!existsSync(join(REPO_ROOT, built))) {
+    if (!existsSync(join(SERVE_ROOT, built))) {
       throw new Error(`${built} is missing: build it with ./scripts/build-wasm.sh`);
     }
   }
   mkdirSync(OUTPUT_DIR, { recursive: true });
-  const server = await startStaticServer({ root: REPO_ROOT, port: 0 });
+  const server = await startStaticServer({ root: SERVE_ROOT, port: 0 });
   const profile = await mkdtemp(join(tmpdir(), 'stancelab-chromium-'));
   try {
     const context = await chromium.launchPersistentContext(profile, {

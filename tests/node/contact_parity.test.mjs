@@ -4,21 +4,12 @@
 
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { existsSync, readFileSync } from 'node:fs';
-import { join } from 'node:path';
+import { readFileSync } from 'node:fs';
 import { test } from 'node:test';
 
-const root = new URL('../../', import.meta.url);
-const pkgDir = new URL('pkg/', root);
-const wasm = await import(new URL('stancelab_wasm.js', pkgDir).href);
-wasm.initSync({ module: readFileSync(new URL('stancelab_wasm_bg.wasm', pkgDir)) });
+import { cliPath, ROOT as root, wasm } from './support.mjs';
 
-// cargo's target dir: CARGO_TARGET_DIR when set (the cargo build below honours it too).
-const targetDir = process.env.CARGO_TARGET_DIR ?? new URL('target', root).pathname;
-const cli = join(targetDir, 'debug', 'stancelab');
-if (!existsSync(cli)) {
-  execFileSync('cargo', ['build', '--quiet', '-p', 'stancelab-cli'], { cwd: root.pathname, stdio: 'inherit' });
-}
+const cli = cliPath();
 
 const meshPath = new URL('tests/peer/opensim/test_body.obj', root).pathname;
 const posesPath = new URL('tests/peer/opensim/rocking_poses.csv', root).pathname;

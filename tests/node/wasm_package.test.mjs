@@ -1,18 +1,12 @@
 // Loads pkg/ exactly as an embedding page or script would: import the ES module that
 // `wasm-pack build --target web` wrote, then initSync() with the .wasm bytes read from disk.
-// Build pkg/ first: ./scripts/build-wasm.sh (./scripts/test.sh does it).
+// Build pkg/ first: ./scripts/build-wasm.sh (./scripts/test.sh does it); support.mjs loads it.
 
 import assert from 'node:assert/strict';
-import { existsSync, readFileSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import { test } from 'node:test';
 
-const pkgDir = new URL('../../pkg/', import.meta.url);
-const wasmUrl = new URL('stancelab_wasm_bg.wasm', pkgDir);
-if (!existsSync(wasmUrl)) {
-  throw new Error(`${wasmUrl.pathname} is missing: build the package with ./scripts/build-wasm.sh`);
-}
-const wasm = await import(new URL('stancelab_wasm.js', pkgDir).href);
-wasm.initSync({ module: readFileSync(wasmUrl) });
+import { PKG_DIR as pkgDir, wasm } from './support.mjs';
 
 /** Unit square in z = 0, m, as two counter-clockwise triangles. */
 const SQUARE_M = new Float64Array([0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0]);

@@ -3,9 +3,13 @@
 //! Every subcommand prints JSON on standard output (SI units) and, on failure, one readable
 //! error on standard error with exit status 2.
 
+mod ankle;
 mod bench;
+mod calibrate;
 mod compare;
 mod contact;
+mod diagnose;
+mod export;
 mod footprint;
 mod import;
 mod info;
@@ -49,10 +53,18 @@ enum Command {
     Synth(synth::SynthArgs),
     /// Simulate a measured trial and compare simulated with measured pressure (seed 000).
     Compare(compare::CompareArgs),
+    /// Simulate a measured trial and write the results document (stancelab-results v1).
+    Export(export::ExportArgs),
     /// Compare every trial of a directory with a model: seed 000 Table 2, Figures 5-7, tests.
     Study(study::StudyArgs),
     /// Time the solvers (used by the benchmark scripts in bench/).
     Bench(bench::BenchArgs),
+    /// Ankle cartilage pressure over stance, EDEM or DEM (seed 002), with sensitivity.
+    Ankle(ankle::AnkleArgs),
+    /// Fit a trial's stiffness (and named effects) to its pressure maps; held-out error.
+    Calibrate(calibrate::CalibrateArgs),
+    /// Find what the model is missing: calibrate, locate, name the effect, refit (issue 5).
+    Diagnose(diagnose::DiagnoseArgs),
 }
 
 fn main() -> ExitCode {
@@ -64,11 +76,15 @@ fn main() -> ExitCode {
         Command::FitFootprint(args) => footprint::run(args),
         Command::Stats(args) => stats::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Ankle(args) => ankle::run(args),
         Command::Info(args) => info::run(args),
         Command::Import(args) => import::run(args),
         Command::Synth(args) => synth::run(args),
         Command::Compare(args) => compare::run(args),
+        Command::Export(args) => export::run(args),
         Command::Study(args) => study::run(args),
+        Command::Calibrate(args) => calibrate::run(args),
+        Command::Diagnose(args) => diagnose::run(args),
     };
     match result.and_then(|v| Ok(serde_json::to_string(&v)?)) {
         Ok(json) => {

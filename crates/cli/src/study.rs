@@ -29,8 +29,8 @@ struct SubjectSummary {
     trial: String,
     subject: String,
     group: String,
-    drive: &'static str,
-    registration: &'static str,
+    drive: stancelab_pipeline::Drive,
+    registration: stancelab_pipeline::Registration,
     records: usize,
     vertical_force_rmse_pct: f64,
     cop_mean_mm: f64,
@@ -65,13 +65,13 @@ pub fn run(args: &StudyArgs) -> Result<serde_json::Value> {
     if files.is_empty() {
         bail!("{}: no .stlb trial in this directory", args.dir.display());
     }
-    let model = args.model.name();
+    let model = args.model.config()?.name();
     let mut records = Vec::new();
     let mut subjects = Vec::with_capacity(files.len());
     for path in &files {
         let bytes = io::read_bytes(path)?;
         let trial = read_bundle(&bytes).with_context(|| format!("reading {}", path.display()))?;
-        let c = compare_trial(&trial, path, &args.model, None)?;
+        let c = compare_trial(&trial, path, &args.model, &Default::default())?;
         let mine = CohortRecord::from_comparison(&c.subject, &c.group, model, &c.comparison);
         subjects.push(SubjectSummary {
             trial: c.trial.clone(),

@@ -51,9 +51,18 @@ pub enum MidstanceMethod {
     MarkerHeight,
     /// Without markers: the minimum of the total vertical force between LR and PO and within the middle
     /// half of stance (25-75 %; the whole LR-PO span if they leave none): the valley between the two force
-    /// peaks, where the body passes over the flat foot.
+    /// peaks, where the body passes over the flat foot. Only a local minimum at least
+    /// [`MIN_INSTANT_GAP_FRACTION`] of stance from LR and PO counts.
     ForceValley,
+    /// Without markers and without a force valley (an in-shoe insole whose total force rises from heel
+    /// strike to push-off, as in the Tekscan F-Scan file of shared/data/real): halfway between LR and PO.
+    LrPoMidpoint,
 }
+
+/// Least separation of MS from LR and from PO without markers, fraction of stance (at least one sample):
+/// at the F-Scan's 31 Hz a valley search bounded only by LR + 1 put MS one sample after LR, on the
+/// shoulder of the hindfoot peak rather than in a valley.
+pub const MIN_INSTANT_GAP_FRACTION: f64 = 0.1;
 
 /// How LR and PO were found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -148,6 +157,23 @@ fn extreme(
         .map(|(i, _)| range.start + i)
 }
 
+/// The total force's valley between `lr` and `po`: the lowest sample at least
+/// [`MIN_INSTANT_GAP_FRACTION`] of stance from both, inside the middle half of stance when that leaves
+/// samples (right after a heel-strike transient an insole's total force can dip below its midstance
+/// valley), and a local minimum (not lower on either side); `None` when there is none.
+fn force_valley(total: &[f64], first: usize, len: usize, lr: usize, po: usize) -> Option<usize> {
+    let gap = ((MIN_INSTANT_GAP_FRACTION * len as f64).round() as usize).max(1);
+    let span = (lr + gap)..po.saturating_sub(gap - 1).max(lr + gap);
+    let middle_half = (first + len / 4).max(span.start)..(first + 3 * len / 4).min(span.end);
+    let valley = argmin(total, middle_half).or_else(|| argmin(total, span))?;
+    let value = *total.get(valley)?;
+    let not_lower = |k: Option<usize>| {
+        k.and_then(|k| total.get(k))
+            .is_none_or(|&v| v.is_nan() || v >= value)
+    };
+    (not_lower(valley.checked_sub(1)) && not_lower(Some(valley + 1))).then_some(valley)
+}
+
 /// Finds IC, LR, MS and PO of `stance` (seed 000 section 2.3).
 ///
 /// # Behavior
@@ -155,8 +181,9 @@ fn extreme(
 /// - LR: the peak of the hindfoot force over stance; PO: the peak of the forefoot force after LR. Without
 ///   regional forces, the total force's peaks in the first and second half ([`PeakMethod`]).
 /// - MS: the lowest mean foot-marker height strictly between LR and PO; without markers (or if they are
-///   unseen there), the lowest total force strictly between LR and PO in the middle half of stance
-///   ([`MidstanceMethod::ForceValley`]).
+///   unseen there), the valley of the total force between LR and PO in the middle half of stance
+///   ([`MidstanceMethod::ForceValley`]), or, when the force has no valley there, halfway between LR and PO
+///   ([`MidstanceMethod::LrPoMidpoint`]).
 ///
 /// Ties go to the earliest sample.
 ///
@@ -223,17 +250,15 @@ pub fn detect_instants(
     let by_markers = inputs
         .foot_marker_height_m
         .and_then(|h| argmin(h, between.clone()));
-    // The valley is looked for in the middle half of stance too: right after a heel-strike transient
-    // an insole's total force can dip below its midstance valley.
-    let middle_half = (first + len / 4).max(between.start)..(first + 3 * len / 4).min(between.end);
-    let valley = argmin(inputs.total_force_n, middle_half)
-        .or_else(|| argmin(inputs.total_force_n, between.clone()));
     let (midstance, midstance_method) = match by_markers {
         Some(ms) => (ms, MidstanceMethod::MarkerHeight),
-        None => (
-            valley.unwrap_or(loading_response),
-            MidstanceMethod::ForceValley,
-        ),
+        None => match force_valley(inputs.total_force_n, first, len, loading_response, push_off) {
+            Some(ms) => (ms, MidstanceMethod::ForceValley),
+            None => (
+                (loading_response + push_off) / 2,
+                MidstanceMethod::LrPoMidpoint,
+            ),
+        },
     };
     let instants = StanceInstants {
         initial_contact,

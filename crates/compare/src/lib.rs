@@ -41,6 +41,7 @@ pub use error::CompareError;
 pub use foot_frame::{FootDimensions, FootFrame};
 pub use instants::{
     detect_instants, Instant, InstantInputs, MidstanceMethod, PeakMethod, StanceInstants,
+    MIN_INSTANT_GAP_FRACTION,
 };
 pub use maps::MapSeries;
 pub use markers::{foot_frame_from_markers, foot_marker_height_m, lab_to_grid_m};
@@ -55,6 +56,7 @@ pub use metrics::{
 pub use regional::{area_force_series_n, CONTACT_THRESHOLD_PA};
 pub use registration::{
     register_from_footprint, FootprintRegistration, FOOTPRINT_THRESHOLD_FRACTION,
+    PROGRESSION_MIN_FRACTION, PROGRESSION_WINDOW,
 };
 pub use stance::{detect_stances, StanceInterval, StanceThresholds};
 pub use stancelab_core::geometry::sole::FineRegion;

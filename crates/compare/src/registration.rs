@@ -33,8 +33,12 @@ pub struct FootprintRegistration {
 ///
 /// Core orients the axis by the wider forefoot; an insole's loaded toes can make the front look narrow, so
 /// the axis is then checked against the stance's load progression (heel strike to push-off, seed 000
-/// section 2.3): when the whole-map centre of pressure moves backwards along it from the first to the
-/// last frame, the axis is reversed, the heel point taken at the other end, and the side found flipped.
+/// section 2.3): when the force-weighted mean centre of pressure of the last [`PROGRESSION_WINDOW`] of
+/// stance lies behind that of the first by more than [`PROGRESSION_MIN_FRACTION`] of the footprint's
+/// length, the axis is reversed, the heel point taken at the other end, and the side found flipped.
+/// Windows rather than the first and last frames: those hold the least load (the stance threshold) and on
+/// an insole a heel or toe artefact can dominate them; a progression shorter than the margin leaves
+/// core's orientation alone.
 ///
 /// # Errors
 /// [`CompareError::Stance`] for a bad interval; [`CompareError::Footprint`] when fewer than 20 cells are
@@ -74,6 +78,33 @@ pub fn register_from_footprint(
     })
 }
 
+/// Fraction of stance at each end whose load-weighted centre of pressure decides the heel-to-toe
+/// direction (a third: heel strike to about loading response, and push-off).
+pub const PROGRESSION_WINDOW: f64 = 1.0 / 3.0;
+
+/// Least backward progression, fraction of the footprint length, that reverses core's axis (walking
+/// moves the centre of pressure over about 60 % of the length from the first to the last third).
+pub const PROGRESSION_MIN_FRACTION: f64 = 0.1;
+
+/// Pressure-weighted mean position of the loaded sensor cells over `frames`: the centre of pressure of
+/// their summed maps. `None` without load.
+fn mean_cop(
+    maps: &MapSeries,
+    frames: std::ops::Range<usize>,
+) -> Result<Option<DVec2>, CompareError> {
+    let mut sum = 0.0;
+    let mut moment = DVec2::ZERO;
+    for frame in frames {
+        for (cell, &p) in maps.frame(frame)?.iter().enumerate() {
+            if maps.sensor_mask.get(cell).copied().unwrap_or(false) && p > 0.0 {
+                sum += p;
+                moment += p * maps.cell_centre_m(cell);
+            }
+        }
+    }
+    Ok((sum > 0.0).then(|| moment / sum))
+}
+
 /// Reverses `shape` when the centre of pressure moves from its toes towards its heel over the stance.
 fn oriented_by_progression(
     maps: &MapSeries,
@@ -81,21 +112,14 @@ fn oriented_by_progression(
     loaded: &[bool],
     shape: FootprintShape,
 ) -> Result<FootprintShape, CompareError> {
-    let cop = |frame: usize| -> Result<Option<DVec2>, CompareError> {
-        let pressures = maps.frame(frame)?;
-        let (sum, moment) = pressures
-            .iter()
-            .enumerate()
-            .filter(|(cell, _)| maps.sensor_mask.get(*cell).copied().unwrap_or(false))
-            .fold((0.0, DVec2::ZERO), |(s, m), (cell, &p)| {
-                (s + p, m + p * maps.cell_centre_m(cell))
-            });
-        Ok((sum > 0.0).then(|| moment / sum))
-    };
-    let (Some(start), Some(finish)) = (cop(stance.first)?, cop(stance.end - 1)?) else {
+    let len = stance.end.saturating_sub(stance.first);
+    let window = ((PROGRESSION_WINDOW * len as f64).round() as usize).clamp(1, len.max(1));
+    let early = mean_cop(maps, stance.first..stance.first + window)?;
+    let late = mean_cop(maps, stance.end.saturating_sub(window)..stance.end)?;
+    let (Some(start), Some(finish)) = (early, late) else {
         return Ok(shape);
     };
-    if (finish - start).dot(shape.axis) >= 0.0 {
+    if (finish - start).dot(shape.axis) >= -PROGRESSION_MIN_FRACTION * shape.length_m {
         return Ok(shape);
     }
     let axis = -shape.axis;

@@ -27,12 +27,120 @@ pub struct WalkingStance {
     pub duration_s: f64,
     /// Number of frames, first at t = 0 and last at the end of stance.
     pub frames: usize,
-    /// Foot-ground angle at initial contact, rad (toes up, positive).
+    /// Foot-ground angle at initial contact, rad (toes up, positive). Load-driven solvers
+    /// take it as the first guess only: the tilt they solve follows the centre of pressure,
+    /// so a steeper strike shows in the maps through [`RollOver::heel_contact_fraction`].
     pub heel_strike_angle_rad: f64,
     /// Foot-ground angle at toe-off, rad (heel up, negative).
     pub toe_off_angle_rad: f64,
     /// Largest MTP dorsiflexion, rad.
     pub max_mtp_angle_rad: f64,
+    /// Timing and path of the roll-over (centre of pressure and foot-flat phase).
+    #[serde(default)]
+    pub roll_over: RollOver,
+}
+
+/// The heel-toe roll-over: when the foot is flat and where the centre of pressure runs.
+///
+/// Stance fractions are of the stance duration; positions are fractions of foot length
+/// (anterior, from the heel) and width (positive medial) in the flat-foot frame. The defaults
+/// are the synthetic stance's original path: heel contact 6 % of the length, foot flat at 16 %
+/// of stance, heel off at 50 %, 72 % of the length reached at 64 % of stance, toe-off at 90 %
+/// of the length and 20 % of the width medial, mid-stance 12 % of the width lateral (typical
+/// barefoot CoP paths rise from the lateral heel to the hallux; Chiu et al. 2013 give similar
+/// shapes, values chosen here).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct RollOver {
+    /// CoP at initial contact, fraction of foot length: smaller for a steeper heel strike
+    /// (the contact lies further back on the rounded heel).
+    pub heel_contact_fraction: f64,
+    /// Stance fraction at which the foot is flat (end of the heel rocker).
+    pub foot_flat_fraction: f64,
+    /// Stance fraction at which the heel rises (start of the forefoot rocker).
+    pub heel_off_fraction: f64,
+    /// CoP 14 % of stance after heel off, fraction of foot length (over the metatarsal heads).
+    pub forefoot_fraction: f64,
+    /// CoP at toe-off, fraction of foot length (under the hallux near 0.9).
+    pub toe_off_fraction: f64,
+    /// CoP at mid-stance, fraction of foot width (negative: lateral).
+    pub midstance_medial_fraction: f64,
+    /// CoP at toe-off, fraction of foot width (positive: medial, towards the hallux).
+    pub toe_off_medial_fraction: f64,
+}
+
+impl Default for RollOver {
+    fn default() -> Self {
+        Self {
+            heel_contact_fraction: 0.06,
+            foot_flat_fraction: 0.16,
+            heel_off_fraction: 0.5,
+            forefoot_fraction: 0.72,
+            toe_off_fraction: 0.9,
+            midstance_medial_fraction: -0.12,
+            toe_off_medial_fraction: 0.2,
+        }
+    }
+}
+
+impl RollOver {
+    /// The first parameter out of range, with its value and the range it must lie in.
+    ///
+    /// The knots of the paths must stay in order: `0.05 <= foot_flat`, `foot_flat + 0.1 <=
+    /// heel_off <= 0.75`; CoP fractions `0 <= heel_contact < 0.2`, `0.5 < forefoot <
+    /// toe_off <= 1`, mid-stance width fraction within +-0.4, toe-off within +-0.45.
+    #[must_use]
+    pub fn problem(&self) -> Option<(&'static str, f64, &'static str)> {
+        let checks: [(&'static str, f64, bool, &'static str); 7] = [
+            (
+                "walking.roll_over.heel_contact_fraction",
+                self.heel_contact_fraction,
+                (0.0..0.2).contains(&self.heel_contact_fraction),
+                "a fraction of foot length in [0, 0.2)",
+            ),
+            (
+                "walking.roll_over.foot_flat_fraction",
+                self.foot_flat_fraction,
+                (0.05..=0.4).contains(&self.foot_flat_fraction),
+                "a stance fraction in [0.05, 0.4]",
+            ),
+            (
+                "walking.roll_over.heel_off_fraction",
+                self.heel_off_fraction,
+                self.heel_off_fraction >= self.foot_flat_fraction + 0.1
+                    && self.heel_off_fraction <= 0.75,
+                "a stance fraction at least 0.1 after foot flat and at most 0.75",
+            ),
+            (
+                "walking.roll_over.forefoot_fraction",
+                self.forefoot_fraction,
+                self.forefoot_fraction > 0.52 && self.forefoot_fraction < self.toe_off_fraction,
+                "a fraction of foot length above 0.52 and below toe_off_fraction",
+            ),
+            (
+                "walking.roll_over.toe_off_fraction",
+                self.toe_off_fraction,
+                self.toe_off_fraction <= 1.0,
+                "a fraction of foot length at most 1",
+            ),
+            (
+                "walking.roll_over.midstance_medial_fraction",
+                self.midstance_medial_fraction,
+                self.midstance_medial_fraction.abs() <= 0.4,
+                "a fraction of foot width within +-0.4",
+            ),
+            (
+                "walking.roll_over.toe_off_medial_fraction",
+                self.toe_off_medial_fraction,
+                self.toe_off_medial_fraction.abs() <= 0.45,
+                "a fraction of foot width within +-0.45",
+            ),
+        ];
+        checks
+            .into_iter()
+            .find(|(_, value, ok, _)| !(value.is_finite() && *ok))
+            .map(|(name, value, _, range)| (name, value, range))
+    }
 }
 
 impl Default for WalkingStance {
@@ -44,6 +152,7 @@ impl Default for WalkingStance {
             heel_strike_angle_rad: 18f64.to_radians(),
             toe_off_angle_rad: -35f64.to_radians(),
             max_mtp_angle_rad: 45f64.to_radians(),
+            roll_over: RollOver::default(),
         }
     }
 }
@@ -86,11 +195,12 @@ impl WalkingStance {
     /// Foot-ground angle at stance fraction `s`, rad (positive toes up).
     #[must_use]
     pub fn foot_angle_rad(&self, s: f64) -> f64 {
+        let r = &self.roll_over;
         knots(
             &[
                 (0.0, self.heel_strike_angle_rad),
-                (0.16, 0.0),
-                (0.5, 0.0),
+                (r.foot_flat_fraction, 0.0),
+                (r.heel_off_fraction, 0.0),
                 (1.0, self.toe_off_angle_rad),
             ],
             s,
@@ -104,26 +214,30 @@ impl WalkingStance {
     }
 
     /// Centre of pressure in the flat-foot frame at stance fraction `s`, as fractions of foot
-    /// length (anterior) and width (towards medial).
+    /// length (anterior) and width (towards medial), along the [`RollOver`] path: from heel
+    /// contact 6 % of the length further forward at foot flat, 52 % of the length at heel off,
+    /// the forefoot 14 % of stance later, then the toe; laterally to mid-stance (5 % of stance
+    /// before heel off), back to 2 % medial 20 % of stance after heel off, then medially.
     #[must_use]
     pub fn cop_fraction(&self, s: f64) -> DVec2 {
+        let r = &self.roll_over;
         let x = knots(
             &[
-                (0.0, 0.06),
-                (0.16, 0.12),
-                (0.5, 0.52),
-                (0.64, 0.72),
-                (1.0, 0.9),
+                (0.0, r.heel_contact_fraction),
+                (r.foot_flat_fraction, r.heel_contact_fraction + 0.06),
+                (r.heel_off_fraction, 0.52),
+                (r.heel_off_fraction + 0.14, r.forefoot_fraction),
+                (1.0, r.toe_off_fraction),
             ],
             s,
         );
         let y = knots(
             &[
                 (0.0, -0.02),
-                (0.16, -0.05),
-                (0.45, -0.12),
-                (0.7, 0.02),
-                (1.0, 0.2),
+                (r.foot_flat_fraction, -0.05),
+                (r.heel_off_fraction - 0.05, r.midstance_medial_fraction),
+                (r.heel_off_fraction + 0.2, 0.02),
+                (1.0, r.toe_off_medial_fraction),
             ],
             s,
         );
@@ -197,5 +311,73 @@ mod tests {
         assert!((1.0..1.25).contains(&first), "first peak {first}");
         assert!((1.0..1.25).contains(&second), "second peak {second}");
         assert!((0.6..0.9).contains(&valley), "valley {valley}");
+    }
+
+    #[test]
+    fn default_roll_over_keeps_the_original_path() {
+        // The path before the roll-over was parameterised, as its knots were written.
+        let w = WalkingStance::default();
+        for (s, x, y) in [
+            (0.0, 0.06, -0.02),
+            (0.16, 0.12, -0.05),
+            (0.45, 0.12 + 0.40 * smoothstep(0.16, 0.5, 0.45), -0.12),
+            (0.5, 0.52, -0.12 + 0.14 * smoothstep(0.45, 0.7, 0.5)),
+            (0.64, 0.72, -0.12 + 0.14 * smoothstep(0.45, 0.7, 0.64)),
+            (0.7, 0.72 + 0.18 * smoothstep(0.64, 1.0, 0.7), 0.02),
+            (1.0, 0.9, 0.2),
+        ] {
+            let cop = w.cop_fraction(s);
+            assert!(
+                (cop.x - x).abs() < 1e-12 && (cop.y - y).abs() < 1e-12,
+                "{s}: {cop}"
+            );
+        }
+        assert_eq!(w.foot_angle_rad(0.3), 0.0);
+        assert!(w.roll_over.problem().is_none());
+    }
+
+    #[test]
+    fn roll_over_parameters_move_the_path() {
+        let base = WalkingStance::default();
+        let late = WalkingStance {
+            roll_over: RollOver {
+                heel_contact_fraction: 0.03,
+                foot_flat_fraction: 0.22,
+                heel_off_fraction: 0.6,
+                toe_off_medial_fraction: 0.1,
+                ..RollOver::default()
+            },
+            ..base
+        };
+        assert!((late.cop_fraction(0.0).x - 0.03).abs() < 1e-12);
+        // Still toes up at 16 % (foot flat later), still flat at 55 % (heel off later).
+        assert!(late.foot_angle_rad(0.16) > 0.01 && base.foot_angle_rad(0.16) == 0.0);
+        assert!(late.foot_angle_rad(0.55) == 0.0 && base.foot_angle_rad(0.55) < -0.001);
+        assert!((late.cop_fraction(1.0).y - 0.1).abs() < 1e-12);
+        // The CoP path still runs forward monotonically.
+        let xs: Vec<f64> = (0..=100)
+            .map(|k| late.cop_fraction(k as f64 / 100.0).x)
+            .collect();
+        assert!(xs.windows(2).all(|w| w[1] >= w[0]));
+    }
+
+    #[test]
+    fn roll_over_problems_are_named() {
+        let bad = RollOver {
+            heel_off_fraction: 0.2,
+            ..RollOver::default()
+        };
+        assert_eq!(
+            bad.problem().map(|p| p.0),
+            Some("walking.roll_over.heel_off_fraction")
+        );
+        let bad = RollOver {
+            toe_off_fraction: f64::NAN,
+            ..RollOver::default()
+        };
+        assert_eq!(
+            bad.problem().map(|p| p.0),
+            Some("walking.roll_over.forefoot_fraction")
+        );
     }
 }

@@ -1,7 +1,9 @@
 //! Seeded cohorts of healthy and diabetic neuropathic subjects matching seed 000 Table 1.
 
+mod peaks;
+
 use serde::{Deserialize, Serialize};
-use stancelab_core::gait::WalkingStance;
+use stancelab_core::gait::{RollOver, WalkingStance};
 use stancelab_core::geometry::Side;
 use stancelab_core::laws::{Friction, LinearSpringDamper, NormalLaw};
 use stancelab_trial::SubjectGroup;
@@ -9,6 +11,7 @@ use stancelab_trial::SubjectGroup;
 use crate::error::{parameter, SynthError};
 use crate::rng::{splitmix64, Rng};
 use crate::sensor::SensorModel;
+use crate::subarea::SubareaPeaks;
 use crate::truth::{
     FootTruth, RegionMultipliers, StiffnessMap, SubjectTruth, TruthModel,
     HEALTHY_DISSIPATION_S_PER_M, HEALTHY_STIFFNESS_PA_PER_M,
@@ -43,6 +46,8 @@ pub const DIABETIC_FOOT: FootSize = FootSize {
     width_sd_m: 0.0094,
 };
 
+pub use peaks::{GroupPeaks, DIABETIC_PEAKS, HEALTHY_PEAKS};
+
 /// Foot length over standing height: about 0.15 in adults (anthropometric tables give
 /// 0.148-0.155); used to give each subject a consistent height.
 pub const FOOT_LENGTH_PER_HEIGHT: f64 = 0.152;
@@ -72,9 +77,9 @@ pub struct CohortOptions {
     /// Stance duration range, s.
     pub duration_s: (f64, f64),
     /// Heel-strike angle mean and SD, rad. The load-driven truth solves pitch and roll from the
-    /// centre of pressure, so this angle only seeds the solver's first frames: it leaves the
-    /// maps unchanged (measured: 14, 18 and 22 degrees give the same peaks to 1 kPa). The
-    /// toe-off angle does matter, through the MTP dorsiflexion it prescribes.
+    /// centre of pressure, so the angle acts through the heel-contact point of the roll-over
+    /// it sets (6 % of foot length at 18 degrees, 1 % further back per degree steeper). The
+    /// toe-off angle matters through the MTP dorsiflexion it prescribes.
     pub heel_strike_rad: (f64, f64),
     /// Simulated frames per stance.
     pub frames: usize,
@@ -82,6 +87,11 @@ pub struct CohortOptions {
     pub refinement: f64,
     /// The measuring system of every trial.
     pub sensor: SensorModel,
+    /// Evaluations per subject spent on the hind- and midfoot peaks when matching each
+    /// subject's drawn Table 1 peaks (then eight more for the forefoot); 0 = draw only, no
+    /// matching (fast, peaks as the drawn bodies give them).
+    #[serde(default)]
+    pub calibration_iterations: usize,
 }
 
 impl Default for CohortOptions {
@@ -102,6 +112,7 @@ impl Default for CohortOptions {
             frames: 150,
             refinement: 1.0,
             sensor: SensorModel::emed_like(),
+            calibration_iterations: 4,
         }
     }
 }
@@ -113,6 +124,9 @@ pub struct CohortMember {
     pub model: TruthModel,
     /// Seed for [`crate::synthesize`].
     pub seed: u64,
+    /// The subject's drawn seed 000 Table 1 peaks, Pa (`None` when not matched).
+    #[serde(default)]
+    pub target_peaks: Option<SubareaPeaks>,
 }
 
 /// Draws `n` standard normal scores, then shifts and scales them to sample mean 0 and sample
@@ -136,7 +150,15 @@ fn standardised(rng: &mut Rng, n: usize) -> Vec<f64> {
 /// Every subject walks a heel-toe roll-over with drawn duration, heel-strike and toe-off
 /// angles and MTP dorsiflexion, on the linear law (seed 000 eq. 1) at the calibrated healthy
 /// stiffness times a lognormal subject factor. DNS subjects get a forefoot multiplier and a
-/// lower dissipation drawn from the option ranges. Same options and seed, same cohort.
+/// lower dissipation drawn from the option ranges.
+///
+/// With `calibration_iterations > 0` each subject is also given peak pressures drawn from
+/// seed 000 Table 1 ([`HEALTHY_PEAKS`], [`DIABETIC_PEAKS`]: standardised to the table's mean
+/// and SD per group, each subarea capped by the whole-foot peak) and their roll-over
+/// (heel-contact point and heel-strike angle, forefoot CoP) and midfoot stiffness are
+/// calibrated by synthesising their trial until the noiseless 5 mm peaks reach them; the
+/// diabetic forefoot factor is kept. This costs about ten syntheses per subject. Same options
+/// and seed, same cohort.
 ///
 /// # Errors
 /// [`SynthError::Parameter`] for an empty cohort, more than 1000 subjects, or a range with
@@ -168,12 +190,18 @@ pub fn generate_cohort(
     NormalLaw::Linear(options.healthy_law).validate()?;
     let mut rng = Rng::new(seed);
     let mut members = Vec::with_capacity(total);
-    for (group, count, size) in [
-        (SubjectGroup::Healthy, options.healthy, HEALTHY_FOOT),
+    for (group, count, size, table) in [
+        (
+            SubjectGroup::Healthy,
+            options.healthy,
+            HEALTHY_FOOT,
+            HEALTHY_PEAKS,
+        ),
         (
             SubjectGroup::DiabeticNeuropathic,
             options.diabetic,
             DIABETIC_FOOT,
+            DIABETIC_PEAKS,
         ),
     ] {
         let zl = standardised(&mut rng, count);
@@ -185,17 +213,25 @@ pub fn generate_cohort(
                 .map(|(l, e)| r * l + (1.0 - r * r).sqrt() * e)
                 .collect(),
         );
-        for i in 0..count {
+        let targets = peaks::draw_targets(&mut rng, count, &table, standardised);
+        for (i, target) in targets.iter().enumerate() {
             let length = size.length_mean_m + size.length_sd_m * zl[i];
             let width = size.width_mean_m + size.width_sd_m * zw[i];
             let member_seed = {
                 let mut s = seed ^ (members.len() as u64 + 1).wrapping_mul(0xA076_1D64_78BD_642F);
                 splitmix64(&mut s)
             };
-            let model = draw_subject(&mut rng, options, &group, i, length, width);
+            let mut model = draw_subject(&mut rng, options, &group, i, length, width);
+            let target_peaks = if options.calibration_iterations > 0 {
+                peaks::calibrate(&mut model, target, options.calibration_iterations)?;
+                Some(*target)
+            } else {
+                None
+            };
             members.push(CohortMember {
                 model,
                 seed: member_seed,
+                target_peaks,
             });
         }
     }
@@ -231,16 +267,29 @@ fn draw_subject(
         Side::Left
     };
     let (hs_mean, hs_sd) = options.heel_strike_rad;
+    let heel_strike_rad =
+        (hs_mean + hs_sd * rng.normal()).clamp(8f64.to_radians(), 28f64.to_radians());
+    // Roll-over timing and CoP path about the default (spreads chosen, a few % of stance or
+    // of the foot's width); the heel contact follows the heel strike.
+    let roll_over = RollOver {
+        heel_contact_fraction: (0.06 - (heel_strike_rad.to_degrees() - 18.0) * 0.01)
+            .clamp(0.0, 0.16),
+        foot_flat_fraction: 0.16 + 0.02 * rng.normal().clamp(-2.0, 2.0),
+        heel_off_fraction: 0.5 + 0.03 * rng.normal().clamp(-2.0, 2.0),
+        midstance_medial_fraction: -0.12 + 0.03 * rng.normal().clamp(-2.0, 2.0),
+        toe_off_medial_fraction: 0.2 + 0.04 * rng.normal().clamp(-2.0, 2.0),
+        ..RollOver::default()
+    };
     let walking = WalkingStance {
         body_mass_kg: bmi * height_m * height_m,
         duration_s: rng.uniform_in(options.duration_s.0, options.duration_s.1),
         frames: options.frames,
-        heel_strike_angle_rad: (hs_mean + hs_sd * rng.normal())
-            .clamp(8f64.to_radians(), 28f64.to_radians()),
+        heel_strike_angle_rad: heel_strike_rad,
         toe_off_angle_rad: (-35f64.to_radians() + 4f64.to_radians() * rng.normal())
             .clamp(-45f64.to_radians(), -25f64.to_radians()),
         max_mtp_angle_rad: (45f64.to_radians() + 5f64.to_radians() * rng.normal())
             .clamp(30f64.to_radians(), 60f64.to_radians()),
+        roll_over,
     };
     let stiffness_factor = (options.stiffness_log_sd * rng.normal().clamp(-3.0, 3.0)).exp();
     let mut dissipation =
@@ -248,7 +297,9 @@ fn draw_subject(
     let mut multipliers = RegionMultipliers::default();
     if diabetic {
         let (lo, hi) = options.diabetic_forefoot_factor;
+        // Seed 000's forefoot subarea holds the heads and the toes: both get the factor.
         multipliers.forefoot = rng.uniform_in(lo, hi);
+        multipliers.toes = multipliers.forefoot;
         let (lo, hi) = options.diabetic_dissipation_factor;
         dissipation *= rng.uniform_in(lo, hi);
     }

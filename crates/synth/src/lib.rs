@@ -43,13 +43,17 @@ mod synthesize;
 pub mod truth;
 
 pub use cohort::{
-    generate_cohort, CohortMember, CohortOptions, FootSize, DIABETIC_FOOT, HEALTHY_FOOT,
+    generate_cohort, CohortMember, CohortOptions, FootSize, GroupPeaks, DIABETIC_FOOT,
+    DIABETIC_PEAKS, HEALTHY_FOOT, HEALTHY_PEAKS,
 };
 pub use error::SynthError;
 pub use rng::Rng;
 pub use sensor::SensorModel;
 pub use subarea::{Subarea, SubareaPeaks};
 pub use synthesize::{
-    synthesize, synthesize_detailed, truth_json, MapSummary, RegionValues, Synthesis, Truth,
+    synthesize, synthesize_detailed, synthesize_hidden, truth_json, MapSummary, RegionValues,
+    Synthesis, Truth,
 };
-pub use truth::{FootTruth, RegionMultipliers, StiffnessMap, SubjectTruth, TruthModel};
+pub use truth::{
+    FootTruth, HiddenEffects, RegionMultipliers, StiffnessMap, SubjectTruth, TruthModel,
+};

@@ -13,7 +13,7 @@ use crate::error::SynthError;
 use crate::record;
 use crate::rng::Rng;
 use crate::subarea::{cell_subareas, outline_mask, subarea_peaks, Subarea, SubareaPeaks};
-use crate::truth::TruthModel;
+use crate::truth::{HiddenEffects, TruthModel};
 
 /// A value per plantar region.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -63,6 +63,9 @@ pub struct Truth {
     pub noiseless: MapSummary,
     /// The maps as read (with every sensor effect), in `f64` before storage as `f32`.
     pub measured: MapSummary,
+    /// Effects hidden beyond the model ([`crate::synthesize_hidden`]; none otherwise).
+    #[serde(default)]
+    pub hidden: HiddenEffects,
 }
 
 /// Everything [`synthesize_detailed`] makes.
@@ -117,12 +120,50 @@ pub fn synthesize(model: &TruthModel, seed: u64) -> Result<(Trial, Truth), Synth
 /// # Errors
 /// [`SynthError`] for a bad truth or sensor model.
 pub fn synthesize_detailed(model: &TruthModel, seed: u64) -> Result<Synthesis, SynthError> {
+    synthesize_hidden(model, &HiddenEffects::default(), seed)
+}
+
+/// [`synthesize_detailed`] with [`HiddenEffects`] in the truth simulation: thickness-following
+/// stiffness, a contact geometry offset from the foot, extra toe flexion. The markers are
+/// recorded from the foot without the offset and the extra flexion, so the trial does not show
+/// them.
+///
+/// # Errors
+/// As [`synthesize_detailed`]; [`SynthError::Parameter`] for a non-finite hidden parameter.
+pub fn synthesize_hidden(
+    model: &TruthModel,
+    hidden: &HiddenEffects,
+    seed: u64,
+) -> Result<Synthesis, SynthError> {
     model.validate()?;
+    hidden_check(hidden)?;
     let sole = SoleMesh::generate(&model.foot.sole_params())?;
     let elements = ContactElements::from_sole(&sole)?;
-    let props = model.stiffness.element_properties(&model.law, &sole)?;
+    let mut props = model.stiffness.element_properties(&model.law, &sole)?;
+    if let Some(beta) = hidden.thickness_exponent {
+        let h = &sole.tissue_thickness_m;
+        let mean_h = h.iter().sum::<f64>() / h.len().max(1) as f64;
+        let factor: Vec<f64> = h.iter().map(|&h_i| (mean_h / h_i).powf(beta)).collect();
+        match props.stiffness_pa_per_m.as_mut() {
+            Some(k) => k.iter_mut().zip(&factor).for_each(|(k, f)| *k *= f),
+            None => {
+                let scale = props.force_scale.get_or_insert_with(|| vec![1.0; h.len()]);
+                scale.iter_mut().zip(&factor).for_each(|(s, f)| *s *= f);
+            }
+        }
+    }
     let contact = ContactModel::new(model.law, model.friction, &elements, &props)?;
-    let loads = model.walking.load_frames(&sole);
+    let mut loads = model.walking.load_frames(&sole);
+    for load in &mut loads {
+        if let Some([x, y, yaw]) = hidden.geometry_offset {
+            let q = load.start.orientation;
+            load.start.position_m += q * glam::DVec3::new(x, y, 0.0);
+            load.start.orientation = (q * glam::DQuat::from_rotation_z(yaw)).normalize();
+        }
+        if let Some(extra) = hidden.extra_mtp_rad {
+            load.mtp_angle_rad = Some(load.mtp_angle_rad.unwrap_or(0.0) + extra);
+        }
+    }
     let hinge = sole.hinge();
     let stance = simulate_load_driven(
         &contact,
@@ -198,8 +239,10 @@ pub fn synthesize_detailed(model: &TruthModel, seed: u64) -> Result<Synthesis, S
         max_force_off_grid_n: max_off_grid,
         noiseless: summarise(&noiseless, &all_mask, grid.cell_area_m2(), &footprint),
         measured: summarise(&reading, &mask, grid.cell_area_m2(), &subareas),
+        hidden: *hidden,
     };
-    let trial = record_trial(model, &sole, &stance, &series.normal_n, &reading, mask)?;
+    let seen = without_hidden(&stance, hidden);
+    let trial = record_trial(model, &sole, &seen, &series.normal_n, &reading, mask)?;
     Ok(Synthesis {
         trial,
         truth,
@@ -344,4 +387,39 @@ fn record_trial(
     };
     trial.validate()?;
     Ok(trial)
+}
+
+fn hidden_check(hidden: &HiddenEffects) -> Result<(), SynthError> {
+    let values = hidden
+        .thickness_exponent
+        .into_iter()
+        .chain(hidden.geometry_offset.into_iter().flatten())
+        .chain(hidden.extra_mtp_rad);
+    for v in values {
+        if !v.is_finite() {
+            return Err(crate::error::parameter(
+                "hidden",
+                v,
+                "finite hidden-effect parameters",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The stance as the markers see it: the foot without the geometry offset and the toes without
+/// the extra flexion (the loads, plate and maps keep them).
+fn without_hidden(stance: &StanceResult, hidden: &HiddenEffects) -> StanceResult {
+    let mut seen = stance.clone();
+    for k in &mut seen.kinematics {
+        if let Some([x, y, yaw]) = hidden.geometry_offset {
+            let q = (k.foot.orientation * glam::DQuat::from_rotation_z(-yaw)).normalize();
+            k.foot.position_m -= q * glam::DVec3::new(x, y, 0.0);
+            k.foot.orientation = q;
+        }
+        if let Some(extra) = hidden.extra_mtp_rad {
+            k.mtp_angle_rad -= extra;
+        }
+    }
+    seen
 }

@@ -275,6 +275,28 @@ impl TruthModel {
                 ));
             }
         }
+        if let Some((name, value, range)) = w.roll_over.problem() {
+            return Err(parameter(name, value, range));
+        }
         self.sensor.validate(w.duration_s)
     }
+}
+
+/// Effects hidden in a synthetic trial beyond what [`TruthModel`] describes (issue 5's
+/// catalogue; the others are already in the model: `damping` is the linear law's `c`,
+/// `regional-stiffness` the [`StiffnessMap`] multipliers, `nonlinear-stiffness` a power law,
+/// `sensor-blur` and `sensor-saturation` the [`SensorModel`]). Given to
+/// [`crate::synthesize_hidden`]; recorded in [`crate::Truth::hidden`] only.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct HiddenEffects {
+    /// `thickness-stiffness`: every element's stiffness times `(h_mean / h_i)^beta`, with `h_i`
+    /// the element's tissue thickness and `h_mean` the sole's mean (seed 002 eq. 2: `beta = 1`).
+    pub thickness_exponent: Option<f64>,
+    /// `geometry-offset`: the contact geometry moved relative to the foot (and its markers) by
+    /// `[x_m, y_m, yaw_rad]` in the sole frame; the markers stay where the foot is.
+    pub geometry_offset: Option<[f64; 3]>,
+    /// `toe-flexion`: MTP dorsiflexion added to the walking's, rad, that the toe marker does not
+    /// show.
+    pub extra_mtp_rad: Option<f64>,
 }

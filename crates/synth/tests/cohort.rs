@@ -14,6 +14,14 @@ fn group<'a>(c: &'a [CohortMember], g: &SubjectGroup) -> Vec<&'a TruthModel> {
         .collect()
 }
 
+/// Drawing only: the Table 1 peak calibration (tests/cohort_table1.rs) costs a minute.
+fn drawn() -> CohortOptions {
+    CohortOptions {
+        calibration_iterations: 0,
+        ..CohortOptions::default()
+    }
+}
+
 fn mean_sd(v: &[f64]) -> (f64, f64) {
     let n = v.len() as f64;
     let mean = v.iter().sum::<f64>() / n;
@@ -23,7 +31,7 @@ fn mean_sd(v: &[f64]) -> (f64, f64) {
 
 #[test]
 fn foot_sizes_match_table_1() {
-    let cohort = generate_cohort(&CohortOptions::default(), 2024).unwrap();
+    let cohort = generate_cohort(&drawn(), 2024).unwrap();
     assert_eq!(cohort.len(), 20);
     let length = common::row("foot_length");
     let width = common::row("foot_width");
@@ -57,7 +65,7 @@ fn foot_sizes_match_table_1() {
 
 #[test]
 fn bodies_and_walking_are_plausible() {
-    let cohort = generate_cohort(&CohortOptions::default(), 7).unwrap();
+    let cohort = generate_cohort(&drawn(), 7).unwrap();
     let mut bmi = Vec::new();
     for m in &cohort {
         let model = &m.model;
@@ -86,7 +94,7 @@ fn bodies_and_walking_are_plausible() {
 
 #[test]
 fn diabetic_group_is_stiffer_in_the_forefoot_and_less_dissipative() {
-    let cohort = generate_cohort(&CohortOptions::default(), 99).unwrap();
+    let cohort = generate_cohort(&drawn(), 99).unwrap();
     let forefoot_k = |m: &TruthModel| match m.law {
         NormalLaw::Linear(l) => (
             l.stiffness_pa_per_m * m.stiffness.multipliers.forefoot,
@@ -124,9 +132,9 @@ fn diabetic_group_is_stiffer_in_the_forefoot_and_less_dissipative() {
 
 #[test]
 fn cohorts_are_seeded() {
-    let a = generate_cohort(&CohortOptions::default(), 1).unwrap();
-    let b = generate_cohort(&CohortOptions::default(), 1).unwrap();
-    let c = generate_cohort(&CohortOptions::default(), 2).unwrap();
+    let a = generate_cohort(&drawn(), 1).unwrap();
+    let b = generate_cohort(&drawn(), 1).unwrap();
+    let c = generate_cohort(&drawn(), 2).unwrap();
     assert_eq!(a, b);
     assert_ne!(a, c);
     let seeds: std::collections::HashSet<u64> = a.iter().map(|m| m.seed).collect();

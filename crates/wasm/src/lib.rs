@@ -13,11 +13,22 @@
 //! `scripts/build-wasm.sh`); the same `--target web` package serves the page and Node
 //! (`initSync({ module: bytes })`).
 
+pub mod ankle;
+pub mod diagnose;
+pub mod frames;
+mod js;
 pub mod mesh;
+pub mod model;
+pub mod session;
+pub mod session_js;
 pub mod stance;
+pub mod trial;
 
 pub use mesh::{mesh_area, mesh_area_m2, tri_mesh_from_flat, FlatMeshError};
+pub use session::{SessionCore, SessionError};
+pub use session_js::Session;
 pub use stance::{contact_stance, DefaultStance, StanceError};
+pub use trial::{Trial, TrialLoadError, TrialOptions};
 
 use wasm_bindgen::prelude::wasm_bindgen;
 

@@ -1,0 +1,100 @@
+//! `stancelab calibrate`: fit a measured trial's contact stiffness (and the parameters of any
+//! catalogue effects named) by bounded Levenberg-Marquardt on the pressure-map error
+//! (seed 000_fd93c816cbd773c1.txt section 2.2; objective in `stancelab_diagnose::objective`).
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use serde_json::json;
+use stancelab_diagnose::{calibrate, CalibrateOptions, Effect};
+use stancelab_pipeline::{prepare, ModelConfig, PrepareOptions};
+
+use crate::import::{load, NpyArgs};
+use crate::io;
+
+/// Arguments of `stancelab calibrate`.
+#[derive(Args, Debug)]
+pub struct CalibrateArgs {
+    /// The measured trial (.stlb bundle, or any file `stancelab import` reads).
+    pub trial: PathBuf,
+    /// Which detected stance (0-based); default: the first complete one.
+    #[arg(long)]
+    pub stance: Option<usize>,
+    /// Start model as JSON (a `ModelConfig`, e.g. a diagnosis's `final_model`); default: the
+    /// linear law with k = 2e7 Pa/m, c = 0.
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// Effects to fit with the stiffness, comma-separated stable names (damping,
+    /// nonlinear-stiffness, regional-stiffness, thickness-stiffness, geometry-offset,
+    /// toe-flexion, sensor-blur, sensor-saturation).
+    #[arg(long, value_delimiter = ',')]
+    pub effects: Vec<String>,
+    /// Sole refinement of the fit loop (1 = seed 000's element counts; lower is faster but
+    /// biases the fit); default: the trial's sole.
+    #[arg(long)]
+    pub refinement: Option<f64>,
+    /// Print JSON (the only output format).
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The start model of `--model`, or the default.
+pub fn start_model(path: Option<&PathBuf>) -> Result<ModelConfig> {
+    match path {
+        Some(p) => {
+            let bytes = io::read_bytes(p)?;
+            serde_json::from_slice(&bytes).with_context(|| {
+                format!(
+                    "{}: not a model JSON (see ModelConfig in the README)",
+                    p.display()
+                )
+            })
+        }
+        None => Ok(ModelConfig::default()),
+    }
+}
+
+/// The effects of `--effects`.
+pub fn parse_effects(names: &[String]) -> Result<Vec<Effect>> {
+    let mut out = Vec::new();
+    for name in names.iter().map(|n| n.trim()).filter(|n| !n.is_empty()) {
+        let Some(e) = Effect::from_name(name) else {
+            let known: Vec<_> = Effect::ALL.iter().map(|e| e.name()).collect();
+            bail!("unknown effect `{name}`; known: {}", known.join(", "));
+        };
+        if !out.contains(&e) {
+            out.push(e);
+        }
+    }
+    Ok(out)
+}
+
+/// Runs the subcommand and returns its JSON.
+pub fn run(args: &CalibrateArgs) -> Result<serde_json::Value> {
+    let (trial, _) = load(&args.trial, &NpyArgs::default())?;
+    let name = args.trial.display().to_string();
+    let prepared = prepare(
+        &trial,
+        &PrepareOptions {
+            stance: args.stance,
+            ..PrepareOptions::default()
+        },
+    )
+    .with_context(|| format!("{name}: preparing the trial"))?;
+    let model = start_model(args.model.as_ref())?;
+    let effects = parse_effects(&args.effects)?;
+    let options = CalibrateOptions {
+        refinement: args.refinement,
+        ..CalibrateOptions::default()
+    };
+    let started = std::time::Instant::now();
+    let calibration = calibrate(&prepared, &model, &effects, &options)
+        .with_context(|| format!("{name}: calibrating"))?;
+    Ok(json!({
+        "trial": name,
+        "error_unit": "pressure RMSE, kPa, over the cells loaded in any measured stance frame (dilated by 2 cells)",
+        "calibration": calibration,
+        "seconds": started.elapsed().as_secs_f64(),
+    }))
+}

@@ -1,0 +1,157 @@
+//! `stancelab export`: the results document of a synthetic trial reads back with the results
+//! crate, carries the simulated force in its element pressures and the measured maps of the
+//! stance, and bad input is an `error:` line with exit status 2.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+use stancelab_results::read_document;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("stancelab-issue7-export-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn stancelab(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_stancelab"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn synthetic_trial() -> PathBuf {
+    let trial = scratch("trial.stlb");
+    let truth = scratch("truth.json");
+    let out = stancelab(&[
+        "synth",
+        "--seed",
+        "7",
+        "--out",
+        trial.to_str().unwrap(),
+        "--truth",
+        truth.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    trial
+}
+
+#[test]
+fn export_writes_a_version_1_document_of_the_simulated_stance() {
+    let trial = synthetic_trial();
+    let file = scratch("results.json");
+    let out = stancelab(&[
+        "export",
+        trial.to_str().unwrap(),
+        "--out",
+        file.to_str().unwrap(),
+        "--max-frames",
+        "40",
+        "--ankle",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let doc = read_document(&std::fs::read_to_string(&file).unwrap()).expect("reads back");
+    assert_eq!(
+        summary["bytes"].as_u64(),
+        Some(std::fs::metadata(&file).unwrap().len())
+    );
+    assert_eq!((doc.format.as_str(), doc.version), ("stancelab-results", 1));
+    assert_eq!(doc.model.name, "dem");
+    assert!(doc.simulation.times_s.len() <= 40 && doc.simulation.times_s.len() >= 20);
+
+    // Element pressure x area is the simulated vertical force (rounding: < 0.02 N).
+    for (k, p) in doc.simulation.pressure_pa.iter().enumerate() {
+        let fz: f64 = p
+            .iter()
+            .zip(&doc.sole.triangle_area_m2)
+            .map(|(p, a)| p * a)
+            .sum();
+        let expected = doc.simulation.simulated.force_n[k][2];
+        assert!(
+            (fz - expected).abs() < 0.02 + 1e-9 * expected,
+            "frame {k}: {fz} vs {expected}"
+        );
+    }
+    // Load-driven: the simulation carries the measured vertical load it was driven with (the
+    // solver's force tolerance is well under 1 N).
+    let peak = doc
+        .simulation
+        .measured
+        .force_n
+        .iter()
+        .map(|f| f[2])
+        .fold(0.0, f64::max);
+    assert!(
+        peak > 300.0,
+        "a walking stance carries body weight: {peak} N"
+    );
+    for (s, m) in doc
+        .simulation
+        .simulated
+        .force_n
+        .iter()
+        .zip(&doc.simulation.measured.force_n)
+    {
+        assert!(
+            (s[2] - m[2]).abs() < 1.0,
+            "simulated {} N vs measured {} N",
+            s[2],
+            m[2]
+        );
+    }
+    // The maps are the stance's measured frames on the measured grid.
+    let stance = doc.trial.stance;
+    assert_eq!(doc.maps.times_s.len(), stance.end - stance.first);
+    assert!((doc.maps.times_s[0] - stance.start_s).abs() < 1e-9);
+    let cells = doc.maps.grid.rows * doc.maps.grid.cols;
+    assert!(doc
+        .maps
+        .measured_pa
+        .iter()
+        .chain(&doc.maps.simulated_pa)
+        .all(|f| f.len() == cells));
+    let names: Vec<&str> = doc.instants.iter().map(|i| i.name.as_str()).collect();
+    assert_eq!(names, ["IC", "LR", "MS", "PO"]);
+    // The ankle view: 65 time points over this stance, pressures on every talar triangle.
+    let ankle = doc.ankle.expect("--ankle adds the section");
+    assert_eq!(ankle.times_s.len(), 65);
+    assert!((ankle.times_s[64] - stance.end_s).abs() < 1e-9);
+    assert!(ankle.pressure_pa.iter().flatten().any(|&p| p > 0.0));
+}
+
+#[test]
+fn export_of_a_missing_trial_or_to_an_unwritable_path_is_an_error_line() {
+    let out = stancelab(&["export", "/nonexistent/trial.stlb", "--out", "/tmp/x.json"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.starts_with("error: ") && err.contains("/nonexistent/trial.stlb"),
+        "{err}"
+    );
+
+    let trial = synthetic_trial();
+    let out = stancelab(&[
+        "export",
+        trial.to_str().unwrap(),
+        "--out",
+        "/nonexistent/dir/r.json",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.starts_with("error: ") && err.contains("/nonexistent/dir/r.json"),
+        "{err}"
+    );
+}

@@ -1,0 +1,390 @@
+//! The discrepancy workflow (issue 5): calibrate, locate significant disagreement, try every
+//! missing effect, keep the best if it beats the penalty, repeat.
+//!
+//! Scoring: each candidate is the current model plus one effect, every parameter refitted on
+//! the fitted frames ([`crate::Objective`]); its score is the relative drop of the pressure RMSE
+//! on the held-out frames (cross-validation across frame blocks). A candidate is accepted when
+//! (a) the current residual field has a significant cluster ([`crate::cluster`]) and its RMSE
+//! is above [`DiagnoseOptions::floor_factor`] times the noise floor, and (b) its
+//! held-out RMSE falls by at least [`DiagnoseOptions::min_relative_gain`]. The Gaussian BIC on
+//! the fitted frames is reported too, but not used: neighbouring cells are correlated, so its
+//! `n` overstates the evidence.
+
+use serde::Serialize;
+use stancelab_pipeline::{ModelConfig, PreparedTrial};
+
+use crate::calibrate::{
+    fit, fit_some, starts_for, with_refinement, CalibrateOptions, Calibration, Estimate,
+};
+use crate::cluster::{cluster_test, ClusterOptions, ClusterTest, Field};
+use crate::error::DiagnoseError;
+use crate::forward::Forward;
+use crate::lm::LmOptions;
+use crate::objective::Objective;
+use crate::params::{Effect, Param};
+use crate::signatures::{signatures, Signatures};
+
+/// Settings of [`diagnose`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DiagnoseOptions {
+    /// Calibration settings (optimiser, fit-loop sole refinement).
+    pub calibrate: CalibrateOptions,
+    /// The significance test's.
+    pub cluster: ClusterOptions,
+    /// Smallest relative drop of the held-out RMSE that names an effect.
+    pub min_relative_gain: f64,
+    /// The search stops when the held-out RMSE is within this factor of the noise floor
+    /// (what is left is noise, whatever the clusters say).
+    pub floor_factor: f64,
+    /// Most effects added.
+    pub max_steps: usize,
+    /// Optimiser iterations when screening a candidate (its own parameters only); the best
+    /// is then refitted with every parameter.
+    pub screen_iterations: usize,
+}
+
+impl Default for DiagnoseOptions {
+    fn default() -> Self {
+        Self {
+            calibrate: CalibrateOptions::default(),
+            cluster: ClusterOptions::default(),
+            min_relative_gain: 0.05,
+            floor_factor: 1.25,
+            max_steps: 3,
+            screen_iterations: 3,
+        }
+    }
+}
+
+/// One candidate's refit.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Candidate {
+    /// The effect's stable name.
+    pub effect: Effect,
+    /// Its fitted parameters (with the stiffness), reported units.
+    pub parameters: std::collections::BTreeMap<String, Estimate>,
+    /// Held-out RMSE with it, kPa.
+    pub rmse_held_out_kpa: f64,
+    /// Fitted-frame RMSE with it, kPa.
+    pub rmse_fit_kpa: f64,
+    /// Relative drop of the held-out RMSE.
+    pub relative_gain: f64,
+    /// Change of the Gaussian BIC on the fitted frames (negative favours the effect).
+    pub delta_bic: f64,
+}
+
+/// The evidence behind a step.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Evidence {
+    /// Significant clusters of the residual before the step.
+    pub clusters: ClusterTest,
+    /// The RMSE noise alone would leave, kPa (noise SD x root of the share of non-zero
+    /// residuals).
+    pub noise_floor_kpa: f64,
+    /// Residual signatures before the step.
+    pub signatures: Signatures,
+    /// Every candidate, best first.
+    pub candidates: Vec<Candidate>,
+}
+
+/// One named effect.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Step {
+    /// The effect.
+    pub effect: Effect,
+    /// Its fitted parameters and their standard errors.
+    pub parameters: std::collections::BTreeMap<String, Estimate>,
+    /// Held-out RMSE before, kPa.
+    pub error_before: f64,
+    /// Held-out RMSE after, kPa.
+    pub error_after: f64,
+    /// Why.
+    pub evidence: Evidence,
+}
+
+/// The workflow's result. Errors are pressure RMSE on the held-out frames, kPa.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Diagnosis {
+    /// The unit and meaning of every error.
+    pub error_unit: &'static str,
+    /// The calibrated base model.
+    pub base: Calibration,
+    /// Effects named, in order.
+    pub steps: Vec<Step>,
+    /// The last step's test and candidates (why the workflow stopped).
+    pub stop: Evidence,
+    /// The final calibrated model.
+    pub final_model: ModelConfig,
+    /// The final calibration.
+    pub final_calibration: Calibration,
+    /// No effect was named.
+    pub no_missing_effect: bool,
+    /// Contact simulations run.
+    pub simulations: usize,
+}
+
+fn residual_field(
+    objective: &Objective,
+    measured: &stancelab_compare::MapSeries,
+    simulated: &stancelab_compare::MapSeries,
+    frames: &[usize],
+) -> Vec<f64> {
+    let n = measured.rows * measured.cols;
+    let mut out = vec![0.0; frames.len() * n];
+    let mut r = Vec::with_capacity(objective.cells.len());
+    for (k, &f) in frames.iter().enumerate() {
+        r.clear();
+        objective.residuals_kpa(measured, simulated, &[f], &mut r);
+        for (&i, v) in objective.cells.iter().zip(&r) {
+            out[k * n + i] = *v;
+        }
+    }
+    out
+}
+
+fn bic(c: &Calibration, residuals: usize) -> f64 {
+    let n = residuals.max(1) as f64;
+    let rss = c.rmse_fit_kpa.powi(2) * n;
+    let p = c.parameters.len() as f64;
+    n * (rss / n).max(1e-300).ln() + p * n.ln()
+}
+
+fn evidence(
+    forward: &mut Forward<'_>,
+    objective: &Objective,
+    current: &Calibration,
+    options: &DiagnoseOptions,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<(Evidence, bool, Option<Calibration>), DiagnoseError> {
+    let prepared = forward.prepared();
+    let measured = &prepared.measured;
+    let maps = forward.maps(&current.model, &objective.all_frames())?;
+    let frames = objective.all_frames();
+    let values = residual_field(objective, measured, &maps, &frames);
+    let clusters = cluster_test(
+        &Field {
+            values_kpa: &values,
+            frames: &frames,
+            rows: measured.rows,
+            cols: measured.cols,
+        },
+        &prepared.masks,
+        &options.cluster,
+    );
+    let sig = signatures(
+        measured,
+        &maps,
+        &frames,
+        &objective.cells,
+        &prepared.frame,
+        &prepared.masks,
+    );
+    // Noise floor: the RMSE that noise of the estimated SD leaves on the cells where the
+    // residual is not zero (elsewhere both maps read 0).
+    let nonzero = values.iter().filter(|v| **v != 0.0).count() as f64 / values.len().max(1) as f64;
+    let noise_floor_kpa = clusters.sigma_kpa * nonzero.sqrt();
+    let significant = !clusters.significant.is_empty()
+        && current.rmse_held_out_kpa > options.floor_factor * noise_floor_kpa;
+    let n_fit = objective.fit_frames.len() * objective.cells.len();
+    let bic_before = bic(current, n_fit);
+    let mut candidates = Vec::new();
+    let mut best: Option<Calibration> = None;
+    if significant {
+        for (done, effect) in Effect::ALL.into_iter().enumerate() {
+            if current.effects.contains(&effect) {
+                continue;
+            }
+            progress(&Progress {
+                step: current.effects.len(),
+                stage: format!("trying {}", effect.name()),
+                fraction_of_step: done as f64 / Effect::ALL.len() as f64,
+            });
+            let mut effects = current.effects.clone();
+            effects.push(effect);
+            // Screening: the stiffness and the new effect's parameters, the rest held at the
+            // current fit, a few iterations.
+            let screen = LmOptions {
+                max_iterations: options.screen_iterations,
+                ..options.calibrate.lm
+            };
+            let mut params = vec![Param::LogStiffness];
+            params.extend_from_slice(effect.parameters());
+            let k = Param::LogStiffness.get(&current.model).unwrap_or(0.0);
+            let starts: Vec<Vec<f64>> = effect
+                .starts(objective.max_measured_pa)
+                .into_iter()
+                .map(|s| std::iter::once(k).chain(s).collect())
+                .collect();
+            let c = fit_some(
+                forward,
+                objective,
+                &current.model,
+                &effects,
+                &params,
+                &starts,
+                &screen,
+            )?;
+            if best
+                .as_ref()
+                .is_none_or(|b| c.rmse_held_out_kpa < b.rmse_held_out_kpa)
+            {
+                best = Some(c.clone());
+            }
+            candidates.push(Candidate {
+                effect,
+                relative_gain: 1.0 - c.rmse_held_out_kpa / current.rmse_held_out_kpa.max(1e-12),
+                delta_bic: bic(&c, n_fit) - bic_before,
+                rmse_held_out_kpa: c.rmse_held_out_kpa,
+                rmse_fit_kpa: c.rmse_fit_kpa,
+                parameters: c.parameters,
+            });
+        }
+        candidates.sort_by(|a, b| b.relative_gain.total_cmp(&a.relative_gain));
+    }
+    Ok((
+        Evidence {
+            clusters,
+            noise_floor_kpa,
+            signatures: sig,
+            candidates,
+        },
+        significant,
+        best,
+    ))
+}
+
+/// `model` with the screened candidate's parameters set (the start of its full refit).
+fn best_model(model: &ModelConfig, candidate: &Candidate) -> ModelConfig {
+    let mut m = model.clone();
+    for p in candidate.effect.parameters() {
+        let key = format!("{}.{}", candidate.effect.name(), p.name());
+        if let Some(e) = candidate.parameters.get(&key) {
+            let x = match p {
+                crate::params::Param::LogStiffness | crate::params::Param::LogCeiling => {
+                    e.value.ln()
+                }
+                _ => e.value,
+            };
+            p.set(&mut m, x);
+        }
+    }
+    m
+}
+
+/// Runs the workflow on a prepared trial, starting from `model` (its stiffness is the start
+/// value; its effects are kept and refitted).
+///
+/// # Errors
+/// [`DiagnoseError::Data`] for a stance too short to split; the pipeline's errors.
+pub fn diagnose(
+    prepared: &PreparedTrial,
+    model: &ModelConfig,
+    options: &DiagnoseOptions,
+) -> Result<Diagnosis, DiagnoseError> {
+    diagnose_with_progress(prepared, model, options, &mut |_| {})
+}
+
+/// Where the workflow is, for a progress bar.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Progress {
+    /// Effects named so far.
+    pub step: usize,
+    /// What it is doing.
+    pub stage: String,
+    /// Share of the current step's candidates tried, 0-1.
+    pub fraction_of_step: f64,
+}
+
+/// [`diagnose`], calling `progress` before the base fit and each candidate.
+///
+/// # Errors
+/// As [`diagnose`].
+pub fn diagnose_with_progress(
+    prepared: &PreparedTrial,
+    model: &ModelConfig,
+    options: &DiagnoseOptions,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<Diagnosis, DiagnoseError> {
+    let coarse;
+    let prepared = match options.calibrate.refinement {
+        Some(r) => {
+            coarse = with_refinement(prepared, r)?;
+            &coarse
+        }
+        None => prepared,
+    };
+    let objective = Objective::new(prepared)?;
+    let mut forward = Forward::new(prepared);
+    let mut effects: Vec<Effect> = Effect::ALL
+        .into_iter()
+        .filter(|e| {
+            e.parameters().iter().all(|p| {
+                p.get(model)
+                    .is_some_and(|v| *e != Effect::Damping || v != 0.0)
+            })
+        })
+        .collect();
+    effects.dedup();
+    progress(&Progress {
+        step: 0,
+        stage: "calibrating the base model".into(),
+        fraction_of_step: 0.0,
+    });
+    let starts = starts_for(model, &effects, objective.max_measured_pa);
+    let base = fit(
+        &mut forward,
+        &objective,
+        model,
+        &effects,
+        &starts,
+        &options.calibrate.lm,
+    )?;
+    let mut current = base.clone();
+    let mut steps = Vec::new();
+    loop {
+        let (ev, significant, best_fit) =
+            evidence(&mut forward, &objective, &current, options, progress)?;
+        let best = ev.candidates.first().cloned();
+        let accept = significant
+            && steps.len() < options.max_steps
+            && best
+                .as_ref()
+                .is_some_and(|b| b.relative_gain >= options.min_relative_gain);
+        let Some(best) = best.filter(|_| accept) else {
+            return Ok(Diagnosis {
+                error_unit: "pressure RMSE on held-out frames, kPa (support cells: loaded in any measured stance frame, dilated by 2)",
+                no_missing_effect: steps.is_empty(),
+                steps,
+                stop: ev,
+                final_model: current.model.clone(),
+                final_calibration: current,
+                base,
+                simulations: forward.simulations,
+            });
+        };
+        let _ = best_fit;
+        let mut effects = current.effects.clone();
+        effects.push(best.effect);
+        let starts = starts_for(
+            &best_model(&current.model, &best),
+            &effects,
+            objective.max_measured_pa,
+        );
+        let next = fit(
+            &mut forward,
+            &objective,
+            &current.model,
+            &effects,
+            &starts,
+            &options.calibrate.lm,
+        )?;
+        steps.push(Step {
+            effect: best.effect,
+            parameters: next.parameters.clone(),
+            error_before: current.rmse_held_out_kpa,
+            error_after: next.rmse_held_out_kpa,
+            evidence: ev,
+        });
+        current = next;
+    }
+}

@@ -1,0 +1,24 @@
+//! Why a calibration or diagnosis could not be made.
+
+use stancelab_pipeline::PipelineError;
+use thiserror::Error;
+
+/// Errors of [`crate::calibrate()`] and [`crate::diagnose()`].
+#[derive(Debug, Clone, Error)]
+pub enum DiagnoseError {
+    /// Preparing or simulating the trial failed.
+    #[error(transparent)]
+    Pipeline(#[from] PipelineError),
+    /// The trial gives nothing to fit.
+    #[error("{reason}")]
+    Data {
+        /// What is missing and how to get it.
+        reason: String,
+    },
+    /// The optimiser was misused (a bug if it reaches a user).
+    #[error("calibration: {reason}")]
+    Fit {
+        /// What went wrong.
+        reason: String,
+    },
+}

@@ -1,0 +1,31 @@
+//! stancelab-diagnose: calibration and the discrepancy workflow of issue 5.
+//!
+//! - [`calibrate()`]: fit a trial's stiffness (and any catalogue effect's parameters) by
+//!   bounded Levenberg-Marquardt ([`lm`]) on the pressure-map objective ([`objective`]), with
+//!   standard errors from the Jacobian and the error on held-out frames.
+//! - [`diagnose()`]: calibrate, locate significant disagreement (cluster-based permutation over
+//!   sole x time, [`cluster`]), try each missing effect of the catalogue ([`Effect`]), keep the
+//!   one that lowers the held-out error most beyond a penalty, repeat; "no missing effect" is a
+//!   valid answer.
+//!
+//! Pure Rust, no I/O; builds for `wasm32-unknown-unknown`. Errors are pressure RMSE in kPa.
+
+pub mod calibrate;
+pub mod cluster;
+mod diagnose;
+pub mod error;
+pub mod forward;
+pub mod lm;
+pub mod objective;
+pub mod params;
+pub mod signatures;
+
+pub use calibrate::{calibrate, CalibrateOptions, Calibration, Estimate};
+pub use diagnose::{
+    diagnose, diagnose_with_progress, Candidate, DiagnoseOptions, Diagnosis, Evidence, Progress,
+    Step,
+};
+pub use error::DiagnoseError;
+pub use forward::Forward;
+pub use objective::Objective;
+pub use params::{Effect, Param};

@@ -1,0 +1,97 @@
+//! The model a trial is simulated with: contact law, friction, and how stiffness varies over
+//! the sole. Plain data (serde), so the CLI, the page and the diagnosis can pass it as JSON.
+
+use serde::{Deserialize, Serialize};
+use stancelab_core::geometry::{ContactElements, SoleMesh};
+use stancelab_core::laws::{
+    ContactModel, ElementProperties, Friction, LinearSpringDamper, NormalLaw, RegionalModuli,
+};
+
+use crate::effects::Effects;
+use crate::error::{AtStage, PipelineError};
+
+/// Linear stiffness per unit area of [`ModelConfig::default`], Pa/m (the CLI's `--law dem`
+/// default).
+pub const DEFAULT_STIFFNESS_PA_PER_M: f64 = 2.0e7;
+
+/// A contact model for one trial. Missing JSON fields take their [`Default`] values.
+///
+/// ```
+/// let model: stancelab_pipeline::ModelConfig =
+///     serde_json::from_str(r#"{"law": {"kind": "linear", "stiffness_pa_per_m": 3e7,
+///                                      "dissipation_s_per_m": 0.5}}"#).unwrap();
+/// assert!(!model.regional_stiffness);
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ModelConfig {
+    /// Normal contact law and its parameters.
+    pub law: NormalLaw,
+    /// Tangential law.
+    pub friction: Friction,
+    /// Stiffness per element from seed 003's regional moduli through seed 002 eq. 2 and the
+    /// sole's tissue thickness, replacing the linear law's uniform `k` (linear law only).
+    pub regional_stiffness: bool,
+    /// The effect catalogue of issue 5 (all off by default).
+    pub effects: Effects,
+}
+
+impl Default for ModelConfig {
+    fn default() -> Self {
+        Self {
+            law: NormalLaw::Linear(LinearSpringDamper {
+                stiffness_pa_per_m: DEFAULT_STIFFNESS_PA_PER_M,
+                dissipation_s_per_m: 0.0,
+            }),
+            friction: Friction::None,
+            regional_stiffness: false,
+            effects: Effects::default(),
+        }
+    }
+}
+
+impl ModelConfig {
+    /// The model's name in study tables: `dem` (seed 000's model), `dem_regional`, `neptune`
+    /// or `hyperelastic`.
+    #[must_use]
+    pub fn name(&self) -> &'static str {
+        match (&self.law, self.regional_stiffness) {
+            (NormalLaw::Linear(_), false) => "dem",
+            (NormalLaw::Linear(_), true) => "dem_regional",
+            (NormalLaw::Neptune(_), _) => "neptune",
+            (NormalLaw::Hyperelastic(_), _) => "hyperelastic",
+        }
+    }
+
+    /// The contact model of `sole`'s elements.
+    ///
+    /// # Errors
+    /// [`PipelineError::Model`] for regional stiffness with a non-linear law, and the law's
+    /// own parameter errors.
+    pub fn contact_model(
+        &self,
+        sole: &SoleMesh,
+        elements: &ContactElements,
+    ) -> Result<ContactModel, PipelineError> {
+        let mut props = ElementProperties {
+            tissue_thickness_m: Some(sole.tissue_thickness_m.clone()),
+            ..ElementProperties::default()
+        };
+        if self.regional_stiffness {
+            if !matches!(self.law, NormalLaw::Linear(_)) {
+                return Err(PipelineError::Model {
+                    reason: "regional stiffness sets the linear law's k; use the linear (dem) law with it or turn it off".to_owned(),
+                });
+            }
+            props.stiffness_pa_per_m = Some(
+                RegionalModuli::default()
+                    .element_stiffness(&sole.region, &sole.tissue_thickness_m)
+                    .at("regional stiffness")?,
+            );
+        }
+        self.effects.validate()?;
+        props.force_scale = self.effects.force_scale(sole);
+        let law = self.effects.normal_law(&self.law)?;
+        ContactModel::new(law, self.friction, elements, &props).at("contact model")
+    }
+}

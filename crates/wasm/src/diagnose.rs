@@ -1,0 +1,164 @@
+//! The discrepancy workflow of issue 5 for the page's "Diagnose" panel (run in a Web Worker,
+//! `web/diagnose_worker.js`): the diagnosis as JSON (small), and the residual maps before and
+//! after as one `Float32Array` per frame (kPa, simulated minus measured, row-major).
+
+use stancelab_diagnose::{diagnose_with_progress, DiagnoseOptions, Diagnosis, Progress};
+use stancelab_pipeline::{prepare, ModelConfig, PrepareOptions, PreparedTrial};
+use wasm_bindgen::prelude::{wasm_bindgen, JsError, JsValue};
+
+use crate::js::from_js;
+use crate::trial::Trial;
+
+/// A finished diagnosis with its residual maps.
+#[wasm_bindgen]
+pub struct DiagnoseResult {
+    json: String,
+    final_model_json: String,
+    rows: usize,
+    cols: usize,
+    frames: Vec<usize>,
+    before_kpa: Vec<f32>,
+    after_kpa: Vec<f32>,
+}
+
+fn residuals_kpa(
+    prepared: &PreparedTrial,
+    model: &ModelConfig,
+    frames: &[usize],
+) -> Result<Vec<f32>, String> {
+    let sim = prepared.simulate(model).map_err(|e| e.to_string())?;
+    let cells = prepared.measured.rows * prepared.measured.cols;
+    let mut out = Vec::with_capacity(frames.len() * cells);
+    for &f in frames {
+        let range = f * cells..(f + 1) * cells;
+        let (Some(s), Some(m)) = (
+            sim.simulated.frames_pa.get(range.clone()),
+            prepared.measured.frames_pa.get(range),
+        ) else {
+            return Err(format!("frame {f} is outside the simulated maps"));
+        };
+        out.extend(s.iter().zip(m).map(|(s, m)| ((s - m) * 1e-3) as f32));
+    }
+    Ok(out)
+}
+
+/// Runs the workflow on `trial` from `model` (`None`: the default model); `progress(p)` gets
+/// `{step, stage, fraction_of_step}` before each refit.
+///
+/// # Errors
+/// The pipeline's or the diagnosis's message (stance too short, model not simulable).
+pub fn run(
+    trial: &stancelab_trial::Trial,
+    model: &ModelConfig,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<DiagnoseResult, String> {
+    let prepared = prepare(trial, &PrepareOptions::default()).map_err(|e| e.to_string())?;
+    let d: Diagnosis =
+        diagnose_with_progress(&prepared, model, &DiagnoseOptions::default(), progress)
+            .map_err(|e| e.to_string())?;
+    let frames: Vec<usize> =
+        (prepared.stance.first..prepared.stance.end.min(prepared.measured.frame_count())).collect();
+    let before_kpa = residuals_kpa(&prepared, &d.base.model, &frames)?;
+    let after_kpa = residuals_kpa(&prepared, &d.final_model, &frames)?;
+    let compare = |m: &ModelConfig| -> Result<serde_json::Value, String> {
+        let sim = prepared.simulate(m).map_err(|e| e.to_string())?;
+        let c = prepared.compare(&sim).map_err(|e| e.to_string())?;
+        serde_json::to_value(c).map_err(|e| e.to_string())
+    };
+    let json = serde_json::json!({
+        "steps": d.steps,
+        "final_model": d.final_model,
+        "no_missing_effect": d.no_missing_effect,
+        "error_unit": d.error_unit,
+        "base": d.base,
+        "final_calibration": d.final_calibration,
+        "stop": d.stop,
+        "comparison_before": compare(&d.base.model)?,
+        "comparison_after": compare(&d.final_model)?,
+        "simulations": d.simulations,
+    });
+    Ok(DiagnoseResult {
+        json: json.to_string(),
+        final_model_json: serde_json::to_string(&d.final_model).map_err(|e| e.to_string())?,
+        rows: prepared.measured.rows,
+        cols: prepared.measured.cols,
+        frames,
+        before_kpa,
+        after_kpa,
+    })
+}
+
+/// Diagnoses a loaded trial. `model` is a `ModelConfig` object (or undefined); `progress` an
+/// optional function called with `{step, stage, fraction_of_step}`.
+///
+/// # Errors
+/// Throws an `Error` with the message of the step that failed.
+#[wasm_bindgen(js_name = diagnoseTrial)]
+pub fn diagnose_trial(
+    trial: &Trial,
+    model: Option<JsValue>,
+    progress: Option<js_sys::Function>,
+) -> Result<DiagnoseResult, JsError> {
+    let model: ModelConfig = from_js(model, "model")?;
+    let mut report = |p: &Progress| {
+        if let (Some(f), Ok(v)) = (progress.as_ref(), serde_wasm_bindgen::to_value(p)) {
+            // A throwing progress callback must not abort the diagnosis.
+            if f.call1(&JsValue::NULL, &v).is_err() {}
+        }
+    };
+    run(&trial.trial, &model, &mut report).map_err(|e| JsError::new(&e))
+}
+
+#[wasm_bindgen]
+impl DiagnoseResult {
+    /// The diagnosis as JSON (steps, candidates and evidence, calibrations, seed 000 error
+    /// tables before and after; errors in kPa).
+    #[must_use]
+    pub fn json(&self) -> String {
+        self.json.clone()
+    }
+
+    /// The final model as JSON (a `ModelConfig`, the page's new current model).
+    #[wasm_bindgen(js_name = finalModelJson)]
+    #[must_use]
+    pub fn final_model_json(&self) -> String {
+        self.final_model_json.clone()
+    }
+
+    /// Grid rows.
+    #[wasm_bindgen(getter)]
+    #[must_use]
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// Grid columns.
+    #[wasm_bindgen(getter)]
+    #[must_use]
+    pub fn cols(&self) -> usize {
+        self.cols
+    }
+
+    /// Stance frames with residual maps.
+    #[wasm_bindgen(getter, js_name = frameCount)]
+    #[must_use]
+    pub fn frame_count(&self) -> usize {
+        self.frames.len()
+    }
+
+    /// Residual map (kPa) of stance frame `k` before (`after = false`) or after the named
+    /// effects: a new `Float32Array` of rows x cols (empty for `k` out of range).
+    #[wasm_bindgen(js_name = residualKpa)]
+    #[must_use]
+    pub fn residual_kpa(&self, k: usize, after: bool) -> Vec<f32> {
+        let n = self.rows * self.cols;
+        let src = if after {
+            &self.after_kpa
+        } else {
+            &self.before_kpa
+        };
+        src.get(k * n..(k + 1) * n)
+            .map(<[f32]>::to_vec)
+            .unwrap_or_default()
+    }
+}

@@ -1,0 +1,175 @@
+// The viewer's maps in headless Chromium: each cell shows the module's value on the legend's
+// scales, the foot is drawn toes up with the medial side where it belongs, the hover and
+// keyboard readouts name the cell; and drawPressureMap puts cells in their places.
+
+import assert from 'node:assert/strict';
+import { test } from 'node:test';
+
+import { openViewer, useBrowser } from './viewer_helpers.mjs';
+
+useBrowser();
+
+test('each map shows the module value of a cell in that cell, on the scales of the legend', async () => {
+  const { page, problems } = await openViewer();
+  // Overlays off, so that the cells' own colours are read.
+  await page.selectOption('#regions', 'none');
+  await page.uncheck('#show-peaks');
+  await page.uncheck('#show-cop');
+  const result = await page.evaluate(async () => {
+    const served = '/web/maps.js'; // a URL of the served page, not a path for tsc
+    /** @type {typeof import('../../web/maps.js')} */
+    const { PRESSURE_TABLE, DIFFERENCE_TABLE } = await import(served);
+    const viewer = /** @type {any} */ (window).stancelab.viewer;
+    const session = viewer.session;
+    const f = session.first + viewer.frame;
+    const measured = session.session.measuredFrameView(f).slice();
+    const simulated = session.session.simulatedFrameView(f).slice();
+    const maxKpa = viewer.maps.maxKpa;
+    /** @param {string} id @param {number} cell */
+    const pixel = (id, cell) => {
+      const canvas = /** @type {HTMLCanvasElement} */ (document.getElementById(id));
+      const centre = viewer.maps.matrix.transformPoint({
+        x: (cell % session.cols) + 0.5,
+        y: Math.floor(cell / session.cols) + 0.5,
+      });
+      const copy = document.createElement('canvas');
+      copy.width = canvas.width;
+      copy.height = canvas.height;
+      const context = copy.getContext('2d', { willReadFrequently: true });
+      if (context === null) throw new Error('no 2D context');
+      context.drawImage(canvas, 0, 0);
+      return [...context.getImageData(Math.floor(centre.x), Math.floor(centre.y), 1, 1).data];
+    };
+    /** @param {Uint32Array} table @param {number} entry */
+    const colour = (table, entry) => [...new Uint8Array(table.buffer, entry * 4, 4)];
+    // The measured peak cell, a simulated loaded cell, and an unloaded cell.
+    let peak = 0;
+    for (let i = 1; i < measured.length; i += 1) if (measured[i] > measured[peak]) peak = i;
+    const unloaded = measured.findIndex((/** @type {number} */ v, /** @type {number} */ i) => !(v > 0) && !(simulated[i] > 0));
+    const top = PRESSURE_TABLE.length - 1;
+    const half = (DIFFERENCE_TABLE.length - 1) / 2;
+    const limit = viewer.maps.differenceLimitKpa;
+    const diffEntry = Math.max(0, Math.min(2 * half, Math.floor(half + ((simulated[peak] - measured[peak]) * half) / limit + 0.5)));
+    return {
+      maxKpa,
+      moduleMax: session.session.maxKpa(),
+      differenceLimit: viewer.maps.differenceLimitKpa,
+      moduleMaxDifference: session.session.maxAbsDifferenceKpa(),
+      measuredPeak: { shown: pixel('map-measured', peak), expected: colour(PRESSURE_TABLE, Math.min(top, Math.floor((measured[peak] * top) / maxKpa + 0.5))) },
+      simulatedAtPeak: {
+        shown: pixel('map-simulated', peak),
+        expected: simulated[peak] > 0 ? colour(PRESSURE_TABLE, Math.min(top, Math.floor((simulated[peak] * top) / maxKpa + 0.5))) : [0, 0, 0, 0],
+      },
+      differenceAtPeak: { shown: pixel('map-difference', peak), expected: colour(DIFFERENCE_TABLE, diffEntry) },
+      unloaded: unloaded < 0 ? null : pixel('map-measured', unloaded),
+    };
+  });
+  // The shared scale covers every frame of both maps, rounded up to 50 kPa.
+  assert.ok(result.maxKpa >= result.moduleMax && result.maxKpa < result.moduleMax + 50, JSON.stringify(result));
+  // The difference scale is symmetric and covers the largest |simulated - measured|.
+  assert.ok(
+    result.differenceLimit >= result.moduleMaxDifference && result.differenceLimit < result.moduleMaxDifference + 50,
+    JSON.stringify(result),
+  );
+  assert.deepEqual(result.measuredPeak.shown, result.measuredPeak.expected);
+  assert.deepEqual(result.simulatedAtPeak.shown, result.simulatedAtPeak.expected);
+  assert.deepEqual(result.differenceAtPeak.shown, result.differenceAtPeak.expected);
+  if (result.unloaded !== null) assert.equal(result.unloaded[3], 0, 'unloaded cells are transparent');
+
+  // Seen from above with the toes up: the foot frame's anterior axis points up on screen and
+  // its medial axis to the left for a right foot (to the right for a left one).
+  const axes = await page.evaluate(() => {
+    const viewer = /** @type {any} */ (window).stancelab.viewer;
+    const session = viewer.session;
+    const frame = session.session.footFrame();
+    /** @param {[number, number]} v grid-frame unit vector @returns {[number, number]} screen direction */
+    const screen = (v) => {
+      const m = viewer.maps.matrix;
+      const a = m.transformPoint({ x: 0, y: 0 });
+      const b = m.transformPoint({ x: v[0] / session.colPitchM, y: v[1] / session.rowPitchM });
+      return [b.x - a.x, b.y - a.y];
+    };
+    return { side: session.side, anterior: screen(frame.anterior), medial: screen(frame.medial) };
+  });
+  // Turned by a multiple of 90 degrees to the nearest axis: within 45 degrees of up.
+  assert.ok(-axes.anterior[1] > Math.abs(axes.anterior[0]), JSON.stringify(axes));
+  assert.ok((axes.side === 'right' ? -1 : 1) * axes.medial[0] > Math.abs(axes.medial[1]), JSON.stringify(axes));
+
+  // The hover readout names the cell's values and region.
+  const hover = await page.evaluate(() => {
+    const viewer = /** @type {any} */ (window).stancelab.viewer;
+    const session = viewer.session;
+    const f = session.first + viewer.frame;
+    const measured = session.session.measuredFrameView(f).slice();
+    let peak = 0;
+    for (let i = 1; i < measured.length; i += 1) if (measured[i] > measured[peak]) peak = i;
+    const centre = viewer.maps.matrix.transformPoint({ x: (peak % session.cols) + 0.5, y: Math.floor(peak / session.cols) + 0.5 });
+    const canvas = /** @type {HTMLCanvasElement} */ (document.getElementById('map-measured'));
+    const box = canvas.getBoundingClientRect();
+    return {
+      x: box.left + (centre.x * box.width) / canvas.width,
+      y: box.top + (centre.y * box.height) / canvas.height,
+      row: Math.floor(peak / session.cols),
+      col: peak % session.cols,
+      kpa: measured[peak],
+    };
+  });
+  await page.mouse.move(hover.x, hover.y);
+  const text = (await page.textContent('#hover')) ?? '';
+  assert.ok(text.includes(`row ${hover.row}, column ${hover.col}`), text);
+  assert.ok(text.includes(`measured ${hover.kpa.toFixed(1)} kPa`), text);
+  assert.match(text, /region \w+/);
+
+  // The keyboard reaches the same readout: focus a map, arrows move the cell (frame unchanged).
+  const frame = await page.evaluate(() => /** @type {any} */ (window).stancelab.viewer.frame);
+  await page.focus('#map-simulated');
+  const focused = (await page.textContent('#hover')) ?? '';
+  await page.keyboard.press('ArrowUp');
+  const moved = (await page.textContent('#hover')) ?? '';
+  assert.match(focused, /^row \d+, column \d+: measured/);
+  assert.match(moved, /^row \d+, column \d+: measured/);
+  assert.notEqual(moved.split(':')[0], focused.split(':')[0], 'the arrow moved the readout cell');
+  assert.equal(await page.evaluate(() => /** @type {any} */ (window).stancelab.viewer.frame), frame);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('drawPressureMap paints each cell of a rows x cols map in its place', async () => {
+  const { page, problems } = await openViewer();
+  // A 2 x 3 map on a 300 x 200 canvas: each cell is 100 x 100 px; sample cell centres.
+  const pixels = await page.evaluate(async () => {
+    const served = '/web/pressure_map.js'; // a URL of the served page, not a path for tsc
+    /** @type {typeof import('../../web/pressure_map.js')} */
+    const { drawPressureMap, VIRIDIS } = await import(served);
+    const canvas = document.createElement('canvas');
+    canvas.width = 300;
+    canvas.height = 200;
+    drawPressureMap(canvas, [0, 100, 200, 300, 400, 500], 2, 3, 400);
+    const context = canvas.getContext('2d');
+    if (context === null) throw new Error('no 2D context');
+    const image = context.getImageData(0, 0, canvas.width, canvas.height).data;
+    const centres = [];
+    for (let row = 0; row < 2; row += 1) {
+      for (let col = 0; col < 3; col += 1) {
+        const offset = ((row * 100 + 50) * canvas.width + col * 100 + 50) * 4;
+        centres.push([...image.slice(offset, offset + 4)]);
+      }
+    }
+    return { centres, table: [...VIRIDIS] };
+  });
+  const top = pixels.table.length / 3 - 1;
+  const entry = (/** @type {number} */ kpa) => {
+    const i = Math.round(Math.min(kpa / 400, 1) * top) * 3;
+    return [...pixels.table.slice(i, i + 3), 255];
+  };
+  assert.deepEqual(pixels.centres, [
+    [0, 0, 0, 0], // 0 kPa: unloaded, transparent
+    entry(100),
+    entry(200),
+    entry(300), // row 1 starts here: row-major, row 0 at the top
+    entry(400),
+    entry(500), // clamped to the top colour
+  ]);
+  assert.deepEqual(problems, []);
+  await page.close();
+});

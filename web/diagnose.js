@@ -1,0 +1,228 @@
+// The "Diagnose" panel (issue 5): runs the discrepancy workflow in a Web Worker with a
+// progress bar and cancel, then shows the named effects with their parameters and evidence,
+// every candidate's score, the residual maps before and after (simulated minus measured, kPa,
+// RdBu: red = simulation above measurement) and the seed 000 error table before and after.
+// The final model is handed to the page (`onModel`), which makes it the current model.
+
+import { interpolateRdBu } from 'd3-scale-chromatic';
+
+/**
+ * @typedef {object} DiagnoseInput
+ * @property {Uint8Array} bytes
+ * @property {string} fileName
+ * @property {object} [model] the current ModelConfig
+ */
+
+/**
+ * @typedef {object} DiagnosePanelOptions
+ * @property {() => Promise<DiagnoseInput | null>} getTrialBytes the current trial (null: none)
+ * @property {(model: object) => void} onModel receives the final model
+ */
+
+/**
+ * @param {string} tag
+ * @param {Record<string, string>} [attrs]
+ * @param {string} [text]
+ * @returns {HTMLElement}
+ */
+function el(tag, attrs = {}, text = '') {
+  const node = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) node.setAttribute(k, v);
+  if (text !== '') node.textContent = text;
+  return node;
+}
+
+/** @param {number} v @param {number} [digits] */
+function fmt(v, digits = 3) {
+  return Number.isFinite(v) ? Number(v).toPrecision(digits) : '-';
+}
+
+/**
+ * Draws one residual map (kPa) into a canvas, symmetric colour scale +-limitKpa.
+ * @param {HTMLCanvasElement} canvas
+ * @param {Float32Array} values rows x cols
+ * @param {number} rows
+ * @param {number} cols
+ * @param {number} limitKpa
+ */
+export function drawResidual(canvas, values, rows, cols, limitKpa) {
+  canvas.width = cols;
+  canvas.height = rows;
+  const ctx = canvas.getContext('2d');
+  if (ctx === null) return;
+  const image = ctx.createImageData(cols, rows);
+  for (let i = 0; i < rows * cols; i += 1) {
+    const v = values[i] ?? 0;
+    const o = i * 4;
+    if (v === 0) {
+      image.data[o + 3] = 0;
+      continue;
+    }
+    const t = Math.min(1, Math.max(0, 0.5 + 0.5 * (v / limitKpa)));
+    const rgb = interpolateRdBu(1 - t).match(/\d+/g) ?? ['0', '0', '0'];
+    image.data[o] = Number(rgb[0]);
+    image.data[o + 1] = Number(rgb[1]);
+    image.data[o + 2] = Number(rgb[2]);
+    image.data[o + 3] = 255;
+  }
+  ctx.putImageData(image, 0, 0);
+}
+
+/**
+ * The seed 000 peak-pressure error table of a comparison: instant x area.
+ * @param {any} comparison
+ * @returns {Map<string, number | null>}
+ */
+function peakErrors(comparison) {
+  /** @type {Map<string, number | null>} */
+  const out = new Map();
+  for (const m of comparison?.instants ?? []) {
+    const area = typeof m.area === 'string' ? m.area : JSON.stringify(m.area);
+    out.set(`${m.instant} ${area}`, m.peak_error_pct ?? null);
+  }
+  return out;
+}
+
+/**
+ * Mounts the panel into `container`.
+ * @param {HTMLElement} container
+ * @param {DiagnosePanelOptions} options
+ * @returns {{ destroy: () => void }}
+ */
+export function mountDiagnosePanel(container, { getTrialBytes, onModel }) {
+  const root = el('section', { class: 'diagnose-panel' });
+  const run = el('button', { type: 'button' }, 'Diagnose');
+  const cancel = /** @type {HTMLButtonElement} */ (el('button', { type: 'button', disabled: '' }, 'Cancel'));
+  const bar = /** @type {HTMLProgressElement} */ (el('progress', { max: '1', value: '0' }));
+  const status = el('p', { class: 'diagnose-status' });
+  const results = el('div', { class: 'diagnose-results' });
+  root.append(run, cancel, bar, status, results);
+  container.append(root);
+  /** @type {Worker | null} */
+  let worker = null;
+
+  const stop = () => {
+    worker?.terminate();
+    worker = null;
+    cancel.disabled = true;
+    run.removeAttribute('disabled');
+  };
+
+  cancel.addEventListener('click', () => {
+    stop();
+    status.textContent = 'Cancelled.';
+    bar.value = 0;
+  });
+
+  run.addEventListener('click', async () => {
+    const input = await getTrialBytes();
+    if (input === null) {
+      status.textContent = 'Load a trial first.';
+      return;
+    }
+    stop();
+    run.setAttribute('disabled', '');
+    cancel.disabled = false;
+    results.replaceChildren();
+    status.textContent = 'Starting...';
+    const w = new Worker(new URL('./diagnose_worker.js', import.meta.url), { type: 'module' });
+    worker = w;
+    w.onmessage = (event) => {
+      const msg = event.data;
+      if (msg.type === 'progress') {
+        const p = msg.progress;
+        bar.value = Math.min(1, (p.step + p.fraction_of_step) / 3);
+        status.textContent = `Step ${p.step + 1}: ${p.stage}`;
+      } else if (msg.type === 'error') {
+        stop();
+        status.textContent = `Error: ${msg.message}`;
+      } else if (msg.type === 'done') {
+        stop();
+        bar.value = 1;
+        show(JSON.parse(msg.json), msg);
+        onModel(JSON.parse(msg.finalModel));
+      }
+    };
+    w.onerror = (event) => {
+      stop();
+      status.textContent = `Error: ${event.message}`;
+    };
+    w.postMessage({ bytes: input.bytes, fileName: input.fileName, model: input.model }, [input.bytes.buffer]);
+  });
+
+  /**
+   * @param {any} d the diagnosis JSON
+   * @param {{ rows: number, cols: number, frames: number, before: Float32Array, after: Float32Array }} maps
+   */
+  function show(d, maps) {
+    const named = d.steps.map((/** @type {any} */ s) => s.effect);
+    status.textContent = d.no_missing_effect
+      ? `No missing effect: held-out RMSE ${fmt(d.base.rmse_held_out_kpa)} kPa is explained by noise.`
+      : `Named: ${named.join(', ')}. Held-out RMSE ${fmt(d.base.rmse_held_out_kpa)} -> ${fmt(d.final_calibration.rmse_held_out_kpa)} kPa.`;
+    for (const step of d.steps) {
+      const box = el('div', { class: 'diagnose-step' });
+      box.append(el('h4', {}, `${step.effect}: ${fmt(step.error_before)} -> ${fmt(step.error_after)} kPa`));
+      const params = el('ul');
+      for (const [name, e] of Object.entries(step.parameters)) {
+        const est = /** @type {{ value: number, standard_error: number }} */ (e);
+        params.append(el('li', {}, `${name} = ${fmt(est.value, 4)} \u00b1 ${fmt(est.standard_error, 2)}`));
+      }
+      box.append(params);
+      const table = el('table');
+      table.append(el('tr', {}, ''));
+      const head = el('tr');
+      for (const h of ['candidate', 'held-out kPa', 'gain', '\u0394BIC']) head.append(el('th', {}, h));
+      table.append(head);
+      for (const c of step.evidence.candidates) {
+        const row = el('tr');
+        row.append(el('td', {}, c.effect), el('td', {}, fmt(c.rmse_held_out_kpa)),
+          el('td', {}, `${fmt(100 * c.relative_gain, 2)} %`), el('td', {}, fmt(c.delta_bic, 3)));
+        table.append(row);
+      }
+      box.append(table);
+      const sig = step.evidence.signatures;
+      box.append(el('p', {}, `Evidence: ${step.evidence.clusters.significant.length} significant clusters ` +
+        `(noise ${fmt(step.evidence.clusters.sigma_kpa)} kPa); rate r = ${fmt(sig.rate_correlation, 2)}, ` +
+        `gradient r = ${fmt(sig.anterior_gradient_correlation, 2)}/${fmt(sig.medial_gradient_correlation, 2)}, ` +
+        `laplacian r = ${fmt(sig.laplacian_correlation, 2)}, plateau ${fmt(100 * sig.plateau_fraction, 2)} %`));
+      results.append(box);
+    }
+    // Residual maps before / after with a frame slider.
+    const cells = maps.rows * maps.cols;
+    let limit = 1;
+    for (const v of maps.before) limit = Math.max(limit, Math.abs(v));
+    const before = /** @type {HTMLCanvasElement} */ (el('canvas', { class: 'diagnose-map', title: 'residual before' }));
+    const after = /** @type {HTMLCanvasElement} */ (el('canvas', { class: 'diagnose-map', title: 'residual after' }));
+    const slider = /** @type {HTMLInputElement} */ (el('input', { type: 'range', min: '0', max: String(Math.max(0, maps.frames - 1)), value: String(Math.floor(maps.frames / 2)) }));
+    const draw = () => {
+      const k = Number(slider.value);
+      drawResidual(before, maps.before.subarray(k * cells, (k + 1) * cells), maps.rows, maps.cols, limit);
+      drawResidual(after, maps.after.subarray(k * cells, (k + 1) * cells), maps.rows, maps.cols, limit);
+    };
+    slider.addEventListener('input', draw);
+    const figure = el('figure');
+    figure.append(before, after, slider, el('figcaption', {}, `Residual (simulated - measured) before | after, \u00b1${fmt(limit)} kPa`));
+    results.append(figure);
+    draw();
+    // Seed 000 peak-pressure errors before / after.
+    const b = peakErrors(d.comparison_before);
+    const a = peakErrors(d.comparison_after);
+    const table = el('table', { class: 'diagnose-errors' });
+    const head = el('tr');
+    for (const h of ['instant / area', 'peak error before %', 'after %']) head.append(el('th', {}, h));
+    table.append(head);
+    for (const [key, v] of b) {
+      const row = el('tr');
+      row.append(el('td', {}, key), el('td', {}, v === null ? '-' : fmt(v)), el('td', {}, fmt(a.get(key) ?? NaN)));
+      table.append(row);
+    }
+    results.append(table);
+  }
+
+  return {
+    destroy() {
+      stop();
+      root.remove();
+    },
+  };
+}

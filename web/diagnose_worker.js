@@ -1,0 +1,47 @@
+// The Diagnose panel's worker: loads the wasm package, runs the discrepancy workflow on a
+// trial's bytes (crates/wasm/src/diagnose.rs) and posts progress, then the result. The
+// residual maps go back as two transferred Float32Arrays (frames x rows x cols, kPa), never
+// through JSON. Cancel is the page terminating this worker.
+
+import init, { Trial, diagnoseTrial } from '../pkg/stancelab_wasm.js';
+
+/**
+ * @typedef {object} DiagnoseRequest
+ * @property {Uint8Array} bytes the trial file
+ * @property {string} fileName names the format and the file in messages
+ * @property {object | undefined} model the start ModelConfig (undefined: the default)
+ */
+
+self.onmessage = async (/** @type {MessageEvent<DiagnoseRequest>} */ event) => {
+  const { bytes, fileName, model } = event.data;
+  try {
+    await init();
+    const trial = Trial.fromBytes(bytes, fileName, undefined);
+    const result = diagnoseTrial(trial, model, (/** @type {unknown} */ progress) => {
+      self.postMessage({ type: 'progress', progress });
+    });
+    const cells = result.rows * result.cols;
+    const frames = result.frameCount;
+    const before = new Float32Array(frames * cells);
+    const after = new Float32Array(frames * cells);
+    for (let k = 0; k < frames; k += 1) {
+      before.set(result.residualKpa(k, false), k * cells);
+      after.set(result.residualKpa(k, true), k * cells);
+    }
+    const message = {
+      type: 'done',
+      json: result.json(),
+      finalModel: result.finalModelJson(),
+      rows: result.rows,
+      cols: result.cols,
+      frames,
+      before,
+      after,
+    };
+    result.free();
+    trial.free();
+    self.postMessage(message, { transfer: [before.buffer, after.buffer] });
+  } catch (error) {
+    self.postMessage({ type: 'error', message: error instanceof Error ? error.message : String(error) });
+  }
+};

@@ -1,0 +1,221 @@
+// The model panel: contact law and its parameters, friction, regional stiffness, as a form
+// built from the module's ModelConfig object (so keys added later appear without code here).
+// Any change re-simulates after a short pause (debounced), in the page's own session.
+
+/** Pause after the last keystroke before re-simulating, ms: long enough to type a number. */
+export const DEBOUNCE_MS = 250;
+
+const LAW_KINDS = ['linear', 'neptune', 'hyperelastic'];
+const FRICTION_KINDS = ['none', 'stribeck', 'neptune'];
+
+/**
+ * Flattens the numbers and booleans of a config into dotted paths, e.g. `law.c1`.
+ * @param {any} value
+ * @param {string} prefix
+ * @param {[string, number | boolean][]} out
+ * @returns {[string, number | boolean][]}
+ */
+export function leaves(value, prefix = '', out = []) {
+  if (value === null || typeof value !== 'object' || Array.isArray(value)) return out;
+  for (const [key, child] of Object.entries(value)) {
+    const path = prefix === '' ? key : `${prefix}.${key}`;
+    if (typeof child === 'number' || typeof child === 'boolean') out.push([path, child]);
+    else leaves(child, path, out);
+  }
+  return out;
+}
+
+/** Unit suffixes of config keys (names carry units) and how people read them. */
+const UNIT_SUFFIXES = /** @type {[string, string][]} */ ([
+  ['_n_s_per_m', 'N s/m'],
+  ['_pa_per_m', 'Pa/m'],
+  ['_s_per_m', 's/m'],
+  ['_per_pa', '1/Pa'],
+  ['_m_s', 'm/s'],
+  ['_m2', 'm²'],
+  ['_pa', 'Pa'],
+  ['_m', 'm'],
+]);
+
+/**
+ * A label for a dotted config path: `law.stiffness_pa_per_m` -> `stiffness (Pa/m)`, with the
+ * group in front when it is not the law (`friction: static coefficient`).
+ * @param {string} path
+ */
+export function labelFor(path) {
+  const keys = path.split('.');
+  let name = keys[keys.length - 1];
+  let unit = '';
+  for (const [suffix, shown] of UNIT_SUFFIXES) {
+    if (name.endsWith(suffix)) {
+      name = name.slice(0, -suffix.length);
+      unit = ` (${shown})`;
+      break;
+    }
+  }
+  const group = keys.slice(0, -1).filter((k) => k !== 'law');
+  return `${group.length > 0 ? `${group.join(' ')}: ` : ''}${name.replaceAll('_', ' ')}${unit}`;
+}
+
+/**
+ * Sets a dotted path of an object (in place).
+ * @param {any} target
+ * @param {string} path
+ * @param {unknown} value
+ */
+function setPath(target, path, value) {
+  const keys = path.split('.');
+  let node = target;
+  for (const key of keys.slice(0, -1)) node = node[key];
+  node[keys[keys.length - 1]] = value;
+}
+
+/**
+ * @typedef {object} ModelPanelHooks
+ * @property {(kind: string) => any} defaultModel the module's full default config for a law
+ * @property {(model: any) => Promise<number>} apply re-simulates; resolves to the time taken, ms
+ */
+
+export class ModelPanel {
+  /**
+   * @param {HTMLFormElement} form
+   * @param {HTMLElement} status
+   * @param {ModelPanelHooks} hooks
+   */
+  constructor(form, status, hooks) {
+    this.form = form;
+    this.status = status;
+    this.hooks = hooks;
+    /** @type {any} */
+    this.model = {};
+    /** @type {ReturnType<typeof setTimeout> | undefined} */
+    this.timer = undefined;
+    /** Resolves when the last scheduled re-simulation has finished (tests and benchmark wait on it). */
+    this.settled = Promise.resolve();
+    form.addEventListener('submit', (event) => event.preventDefault());
+  }
+
+  /** Shows a config. @param {any} model */
+  show(model) {
+    this.model = structuredClone(model);
+    const form = this.form;
+    form.replaceChildren();
+    const lawKind = this.model?.law?.kind ?? 'linear';
+    form.append(this.kindSelect('law-kind', 'Contact law', LAW_KINDS, lawKind, (kind) => {
+      const fresh = this.hooks.defaultModel(kind);
+      this.model.law = fresh.law;
+      if (kind !== 'linear') this.model.regional_stiffness = false;
+      this.show(this.model);
+      this.schedule(0);
+    }));
+    if (this.model.friction !== undefined) {
+      const frictionKind = this.model.friction?.kind ?? 'none';
+      form.append(this.kindSelect('friction-kind', 'Friction', FRICTION_KINDS, frictionKind, (kind) => {
+        this.model.friction = frictionDefaults(kind);
+        this.show(this.model);
+        this.schedule(0);
+      }));
+    }
+    for (const [path, value] of leaves(this.model)) form.append(this.field(path, value));
+  }
+
+  /**
+   * @param {string} id
+   * @param {string} label
+   * @param {string[]} kinds
+   * @param {string} current
+   * @param {(kind: string) => void} onChange
+   */
+  kindSelect(id, label, kinds, current, onChange) {
+    const wrap = document.createElement('div');
+    wrap.className = 'field';
+    const labelElement = document.createElement('label');
+    labelElement.htmlFor = `model-${id}`;
+    labelElement.textContent = label;
+    const select = document.createElement('select');
+    select.id = `model-${id}`;
+    for (const kind of kinds) select.append(new Option(kind === 'linear' ? 'linear (dem, seed 000 eq. 1)' : kind, kind));
+    select.value = current;
+    select.addEventListener('change', () => onChange(select.value));
+    wrap.append(labelElement, select);
+    return wrap;
+  }
+
+  /**
+   * A number or checkbox input for one leaf of the config.
+   * @param {string} path
+   * @param {number | boolean} value
+   */
+  field(path, value) {
+    const wrap = document.createElement('div');
+    wrap.className = 'field';
+    const input = document.createElement('input');
+    input.id = `model-${path.replaceAll('.', '-')}`;
+    input.name = path;
+    const label = document.createElement('label');
+    label.htmlFor = input.id;
+    label.textContent = labelFor(path);
+    if (typeof value === 'boolean') {
+      input.type = 'checkbox';
+      input.checked = value;
+      input.addEventListener('change', () => {
+        setPath(this.model, path, input.checked);
+        this.schedule(0);
+      });
+      wrap.append(input, label);
+    } else {
+      input.type = 'number';
+      input.step = 'any';
+      input.value = String(value);
+      input.addEventListener('input', () => {
+        const number = Number(input.value);
+        if (input.value.trim() === '' || !Number.isFinite(number)) {
+          this.status.textContent = `${path}: type a number`;
+          return;
+        }
+        setPath(this.model, path, number);
+        this.schedule(DEBOUNCE_MS);
+      });
+      wrap.append(label, input);
+    }
+    return wrap;
+  }
+
+  /** Re-simulates after `delayMs` unless another change comes first. @param {number} delayMs */
+  schedule(delayMs) {
+    clearTimeout(this.timer);
+    this.status.textContent = 'Waiting for more changes…';
+    this.settled = new Promise((resolve) => {
+      this.timer = setTimeout(async () => {
+        this.status.textContent = 'Simulating…';
+        try {
+          const ms = await this.hooks.apply(structuredClone(this.model));
+          this.status.textContent = `Simulated and compared in ${ms.toFixed(0)} ms.`;
+        } catch (error) {
+          this.status.textContent = `Not applied, the previous model stays: ${error instanceof Error ? error.message : String(error)}`;
+        }
+        resolve(undefined);
+      }, delayMs);
+    });
+  }
+}
+
+/**
+ * Friction defaults for switching kind: the CLI's Stribeck defaults (`--static-friction 0.8
+ * --dynamic-friction 0.6 --viscous-friction 0 --transition-velocity 0.01`) and seed 004 Table II
+ * (c6 = 3000 N s/m, c7 = 0.7; crates/core `Friction::neptune_table_ii`).
+ * @param {string} kind
+ */
+function frictionDefaults(kind) {
+  if (kind === 'stribeck') {
+    return {
+      kind,
+      static_coefficient: 0.8,
+      dynamic_coefficient: 0.6,
+      viscous_s_per_m: 0,
+      transition_velocity_m_s: 0.01,
+    };
+  }
+  if (kind === 'neptune') return { kind, c6_n_s_per_m: 3000, c7: 0.7 };
+  return { kind: 'none' };
+}

@@ -1,0 +1,270 @@
+// One open trial for the views: the wasm `Session` (pkg/, contract in crates/wasm) plus what
+// the views derive once per trial or per model (stance range, instants, region masks, CoP in
+// cells, chart series). Maps are read per frame as views over wasm memory and never kept.
+
+import { Session, Trial } from '../pkg/stancelab_wasm.js';
+
+/** What the instants stand for (seed 000). */
+export const INSTANT_TITLES = /** @type {Record<string, string>} */ ({
+  IC: 'initial contact',
+  LR: 'loading response (first force peak)',
+  MS: 'midstance',
+  PO: 'push-off (second force peak)',
+});
+
+/**
+ * @typedef {object} FootAxes foot frame in the grid frame (m): origin and unit vectors
+ * @property {[number, number]} origin
+ * @property {[number, number]} anterior
+ * @property {[number, number]} medial
+ */
+
+/**
+ * @typedef {object} OpenOptions
+ * @property {Record<string, unknown>} [importOptions] `.npy`: pitch_mm, rate_hz, units
+ * @property {number} [stance] which stance to compare
+ * @property {object} [model] a ModelConfig
+ */
+
+/** Errors the module throws for a `.npy` without pitch or rate: the page asks for them. */
+export function needsGridPrompt(/** @type {string} */ fileName, /** @type {unknown} */ error) {
+  const message = error instanceof Error ? error.message : String(error);
+  return /\.npy$/i.test(fileName) && /pitch|rate/i.test(message);
+}
+
+export class StanceSession {
+  /**
+   * Reads a trial from bytes and prepares, simulates and compares it. Throws the module's
+   * error (naming the file and the fix); nothing is left allocated then.
+   * @param {Uint8Array} bytes
+   * @param {string} fileName
+   * @param {OpenOptions} [options]
+   * @returns {StanceSession}
+   */
+  static open(bytes, fileName, options = {}) {
+    const trial = Trial.fromBytes(bytes, fileName, options.importOptions);
+    try {
+      const info = trial.info();
+      /** @type {Record<string, unknown>} */
+      const sessionOptions = {};
+      if (options.stance !== undefined) sessionOptions.stance = options.stance;
+      if (options.model !== undefined) sessionOptions.model = options.model;
+      const session = new Session(trial, sessionOptions);
+      return new StanceSession(session, fileName, info, bytes, options);
+    } finally {
+      trial.free(); // the session does not borrow the trial
+    }
+  }
+
+  /**
+   * @param {Session} session
+   * @param {string} fileName
+   * @param {any} info the trial's `info()`
+   * @param {Uint8Array} bytes kept to reopen with another stance
+   * @param {OpenOptions} options
+   */
+  constructor(session, fileName, info, bytes, options) {
+    this.session = session;
+    this.fileName = fileName;
+    this.info = info;
+    this.bytes = bytes;
+    this.options = options;
+    this.rows = session.rows;
+    this.cols = session.cols;
+    this.rowPitchM = session.rowPitchM;
+    this.colPitchM = session.colPitchM;
+    this.side = session.side;
+    this.drive = session.drive;
+    this.registration = session.registration;
+    this.stanceIndex = session.stanceIndex;
+    /** @type {{ first: number, end: number, start_s: number, end_s: number, complete: boolean }[]} */
+    this.stances = session.stances();
+    const stance = session.stance();
+    /** First recording frame of the compared stance. */
+    this.first = stance.first;
+    /** Frames in the compared stance. */
+    this.frameCount = Math.max(1, stance.end - stance.first);
+    this.timesS = session.frameTimesS().slice(this.first, this.first + this.frameCount);
+    /** @type {{ name: string, title: string, frame: number }[]} */
+    this.instants = session.instants().map((/** @type {{ name: string, frame: number }} */ i) => ({
+      name: i.name,
+      title: INSTANT_TITLES[i.name] ?? i.name,
+      frame: i.frame - this.first,
+    }));
+    /** @type {Record<string, { labels: Uint8Array, names: string[] }>} */
+    this.regions = {};
+    for (const scheme of ['subarea', 'fine']) {
+      this.regions[scheme] = { labels: session.regionMask(scheme), names: session.regionNames(scheme) };
+    }
+    this.notes = /** @type {string[]} */ (session.notes());
+    /** @type {FootAxes | null} */
+    this.foot = readFootAxes(session);
+    /** @type {any} seed 000 statistics (the module's StanceComparison) */
+    this.statistics = null;
+    /** @type {any} the full ModelConfig in use */
+    this.model = null;
+    this.modelName = '';
+    this.maxKpa = 0;
+    this.maxAbsDifferenceKpa = 0;
+    this.measuredCopCells = new Float64Array(0);
+    this.simulatedCopCells = new Float64Array(0);
+    /** @type {import('./charts.js').StanceSeries} */
+    this.series = emptySeries();
+    /** @type {import('./maps.js').MapFrame} the object {@link frame} refills */
+    this.current = {
+      measured: new Float32Array(0),
+      simulated: new Float32Array(0),
+      kpaPerUnit: 1,
+      measuredCopCells: null,
+      simulatedCopCells: null,
+      frame: 0,
+    };
+    this.refresh();
+  }
+
+  /** Re-reads everything that depends on the model. */
+  refresh() {
+    const s = this.session;
+    /** @type {(q: string, which: string) => Float64Array} */
+    const stanceSeries = (q, which) => s.series(q, which).slice(this.first, this.first + this.frameCount);
+    this.statistics = s.statistics();
+    this.model = s.model();
+    this.modelName = s.modelName;
+    this.maxKpa = s.maxKpa();
+    this.maxAbsDifferenceKpa = s.maxAbsDifferenceKpa();
+    const cop = (/** @type {string} */ which) => {
+      const x = stanceSeries('cop_x_m', which);
+      const y = stanceSeries('cop_y_m', which);
+      const cells = new Float64Array(2 * x.length);
+      const ap = new Float64Array(x.length);
+      const ml = new Float64Array(x.length);
+      const foot = this.foot ?? { origin: [0, 0], anterior: [1, 0], medial: [0, 1] };
+      for (let k = 0; k < x.length; k += 1) {
+        cells[2 * k] = x[k] / this.colPitchM;
+        cells[2 * k + 1] = y[k] / this.rowPitchM;
+        const dx = x[k] - foot.origin[0];
+        const dy = y[k] - foot.origin[1];
+        ap[k] = (dx * foot.anterior[0] + dy * foot.anterior[1]) * 1e3;
+        ml[k] = (dx * foot.medial[0] + dy * foot.medial[1]) * 1e3;
+      }
+      return { cells, ap, ml };
+    };
+    const measuredCop = cop('measured');
+    const simulatedCop = cop('simulated');
+    this.measuredCopCells = measuredCop.cells;
+    this.simulatedCopCells = simulatedCop.cells;
+    const start = this.timesS[0] ?? 0;
+    this.series = {
+      timeMs: this.timesS.map((/** @type {number} */ t) => (t - start) * 1e3),
+      measuredForceN: stanceSeries('force_n', 'measured'),
+      simulatedForceN: stanceSeries('force_n', 'simulated'),
+      measuredPeakKpa: stanceSeries('peak_kpa', 'measured'),
+      simulatedPeakKpa: stanceSeries('peak_kpa', 'simulated'),
+      measuredAreaCm2: stanceSeries('contact_area_cm2', 'measured'),
+      simulatedAreaCm2: stanceSeries('contact_area_cm2', 'simulated'),
+      measuredCopApMm: measuredCop.ap,
+      simulatedCopApMm: simulatedCop.ap,
+      measuredCopMlMm: measuredCop.ml,
+      simulatedCopMlMm: simulatedCop.ml,
+    };
+  }
+
+  /** The foot's anterior direction in grid cells (for drawing toes up). @returns {[number, number]} */
+  anteriorCells() {
+    if (this.foot !== null) {
+      return [this.foot.anterior[0] / this.colPitchM, this.foot.anterior[1] / this.rowPitchM];
+    }
+    return this.cols >= this.rows ? [1, 0] : [0, -1];
+  }
+
+  /**
+   * Frame `k` of the stance for the maps: views over wasm memory, valid until the next call
+   * that may allocate in wasm (draw them at once). The same object is refilled on every call,
+   * so scrubbing allocates nothing but the two views.
+   * @param {number} k stance frame
+   * @returns {import('./maps.js').MapFrame}
+   */
+  frame(k) {
+    const f = this.first + k;
+    const frame = this.current;
+    frame.measured = this.session.measuredFrameView(f);
+    frame.simulated = this.session.simulatedFrameView(f);
+    frame.measuredCopCells = this.measuredCopCells;
+    frame.simulatedCopCells = this.simulatedCopCells;
+    frame.frame = k;
+    return frame;
+  }
+
+  /**
+   * Re-simulates with another model; on an error the previous model and results stay.
+   * @param {object} model ModelConfig
+   */
+  setModel(model) {
+    this.session.setModel(model);
+    this.options = { ...this.options, model };
+    this.refresh();
+  }
+
+  /** The whole results document (the CLI's `compare --json`) when the module gives it. */
+  resultsJson() {
+    const s = /** @type {any} */ (this.session);
+    if (typeof s.resultsJson === 'function') return String(s.resultsJson());
+    return JSON.stringify(
+      {
+        trial: this.fileName,
+        info: this.info,
+        model: this.model,
+        model_name: this.modelName,
+        drive: this.drive,
+        registration: this.registration,
+        stance_index: this.stanceIndex,
+        instants: this.instants,
+        comparison: this.statistics,
+        series: Object.fromEntries(
+          Object.entries(this.series).map(([key, values]) => [key, Array.from(values)]),
+        ),
+      },
+      null,
+      1,
+    );
+  }
+
+  free() {
+    this.session.free();
+  }
+}
+
+/** @returns {import('./charts.js').StanceSeries} */
+function emptySeries() {
+  const none = new Float64Array(0);
+  return {
+    timeMs: none,
+    measuredForceN: none,
+    simulatedForceN: none,
+    measuredPeakKpa: none,
+    simulatedPeakKpa: none,
+    measuredAreaCm2: none,
+    simulatedAreaCm2: none,
+    measuredCopApMm: none,
+    simulatedCopApMm: none,
+    measuredCopMlMm: none,
+    simulatedCopMlMm: none,
+  };
+}
+
+/**
+ * The foot frame in the grid frame when the module exposes it (`footFrame()`), else null.
+ * @param {Session} session
+ * @returns {FootAxes | null}
+ */
+function readFootAxes(session) {
+  const s = /** @type {any} */ (session);
+  if (typeof s.footFrame !== 'function') return null;
+  const frame = s.footFrame();
+  const pick = (/** @type {unknown} */ v) =>
+    Array.isArray(v) && v.length >= 2 && v.every(Number.isFinite) ? /** @type {[number, number]} */ ([v[0], v[1]]) : null;
+  const origin = pick(frame?.origin_m);
+  const anterior = pick(frame?.anterior);
+  const medial = pick(frame?.medial);
+  return origin && anterior && medial ? { origin, anterior, medial } : null;
+}
