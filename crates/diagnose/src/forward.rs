@@ -7,29 +7,9 @@ use stancelab_compare::MapSeries;
 use stancelab_core::geometry::Segment;
 use stancelab_core::raster::rasterize;
 use stancelab_core::solve::{simulate_load_driven, LoadDrivenOptions};
-use stancelab_pipeline::{ModelConfig, PipelineError, PreparedTrial};
+use stancelab_pipeline::{time_bracket as bracket, ModelConfig, PipelineError, PreparedTrial};
 
 use crate::error::DiagnoseError;
-
-/// The simulated frame `j` at or before `t` and the weight of frame `j + 1` (as the
-/// pipeline's rasterisation); `None` outside the simulated span.
-fn bracket(times: &[f64], t: f64) -> Option<(usize, f64)> {
-    let (first, last) = (*times.first()?, *times.last()?);
-    if t < first - 1e-9 || t > last + 1e-9 {
-        return None;
-    }
-    if times.len() < 2 {
-        return Some((0, 0.0));
-    }
-    let j = times.partition_point(|&x| x <= t).clamp(1, times.len() - 1) - 1;
-    let span = times[j + 1] - times[j];
-    let w = if span > 0.0 {
-        ((t - times[j]) / span).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    Some((j, w))
-}
 
 /// Element normal forces of simulated frame `k`, N, recomputed from the solved kinematics
 /// exactly as the load-driven solver's final evaluation does (centroid depth below z = 0, rate

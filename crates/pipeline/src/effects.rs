@@ -13,8 +13,8 @@ use stancelab_core::geometry::{Region, SoleMesh};
 use stancelab_core::laws::{LinearSpringDamper, NeptunePowerLaw, NormalLaw};
 use stancelab_core::solve::LoadFrame;
 
-use crate::effects_sensor::blur_map;
 use crate::error::PipelineError;
+use stancelab_core::raster::gaussian_blur;
 
 /// Reference indentation of [`NonlinearStiffness`], m: at 5 mm the power law and the linear
 /// law with the same `k` give the same force.
@@ -291,7 +291,7 @@ impl Effects {
         if let Some(b) = self.sensor_blur {
             let mut scratch = Vec::new();
             for frame in maps.frames_pa.chunks_exact_mut(cells) {
-                blur_map(frame, maps.rows, maps.cols, b.sigma_cells, &mut scratch);
+                gaussian_blur(frame, maps.rows, maps.cols, b.sigma_cells, &mut scratch);
             }
         }
         if let Some(s) = self.sensor_saturation {

@@ -11,7 +11,6 @@
 //! Pure Rust, no I/O; builds for `wasm32-unknown-unknown`.
 
 mod effects;
-mod effects_sensor;
 mod error;
 mod markers;
 mod model;
@@ -25,7 +24,7 @@ pub use effects::{
 pub use error::{Cause, PipelineError};
 pub use model::{ModelConfig, DEFAULT_STIFFNESS_PA_PER_M};
 pub use prepare::{prepare, Drive, PrepareOptions, PreparedTrial, Registration};
-pub use rasterise::rasterise_stance;
+pub use rasterise::{rasterise_stance, time_bracket};
 
 use stancelab_compare::{CompareOptions, Comparison, MapSeries, StanceComparison};
 use stancelab_core::solve::{simulate_load_driven, LoadDrivenOptions, StanceResult};

@@ -47,7 +47,7 @@ pub fn rasterise_stance(
     }
     let mut frames_pa = Vec::with_capacity(times_s.len() * cells);
     for &t in times_s {
-        match bracket(&result.t_s, t) {
+        match time_bracket(&result.t_s, t) {
             Some((j, w)) => {
                 let a = maps.get(j * cells..(j + 1) * cells).unwrap_or_default();
                 let b = maps.get((j + 1) * cells..(j + 2) * cells).unwrap_or(a);
@@ -63,7 +63,7 @@ pub fn rasterise_stance(
 
 /// The simulated frame `j` at or before `t` and the weight of frame `j + 1`; `None` outside
 /// the simulated span (1 ns slack).
-pub(crate) fn bracket(times: &[f64], t: f64) -> Option<(usize, f64)> {
+pub fn time_bracket(times: &[f64], t: f64) -> Option<(usize, f64)> {
     let (first, last) = (*times.first()?, *times.last()?);
     let eps = 1e-9;
     if t < first - eps || t > last + eps {
@@ -84,7 +84,7 @@ pub(crate) fn bracket(times: &[f64], t: f64) -> Option<(usize, f64)> {
 
 #[cfg(test)]
 mod tests {
-    use super::bracket;
+    use super::time_bracket as bracket;
 
     #[test]
     fn bracket_interpolates_inside_and_refuses_outside() {

@@ -7,7 +7,7 @@
 
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
-use stancelab_core::raster::SensorGrid;
+use stancelab_core::raster::{gaussian_blur, SensorGrid};
 
 use crate::error::{parameter, SynthError};
 use crate::rng::Rng;
@@ -177,7 +177,7 @@ impl SensorModel {
         scratch: &mut Vec<f64>,
     ) {
         if let Some(sigma) = self.blur_sigma_cells {
-            blur(map_pa, self.rows, self.cols, sigma, scratch);
+            gaussian_blur(map_pa, self.rows, self.cols, sigma, scratch);
         }
         for (value, &sensor) in map_pa.iter_mut().zip(mask) {
             let mut v = *value;
@@ -192,41 +192,6 @@ impl SensorModel {
                 v = v.min(ceiling);
             }
             *value = if sensor { v } else { 0.0 };
-        }
-    }
-}
-
-/// Normalised 1-D Gaussian weights for offsets `-radius..=radius`, radius `ceil(3 sigma)`.
-pub(crate) fn gaussian_kernel(sigma: f64) -> Vec<f64> {
-    let radius = (3.0 * sigma).ceil() as i64;
-    let w: Vec<f64> = (-radius..=radius)
-        .map(|i| (-0.5 * (i as f64 / sigma).powi(2)).exp())
-        .collect();
-    let total: f64 = w.iter().sum();
-    w.iter().map(|x| x / total).collect()
-}
-
-/// Separable Gaussian blur of a row-major `rows x cols` map with zero padding: every cell's
-/// load is shared among its neighbours by weights summing to 1, so the total is kept except
-/// what is spread past the grid's edge.
-pub(crate) fn blur(map: &mut [f64], rows: usize, cols: usize, sigma: f64, scratch: &mut Vec<f64>) {
-    let kernel = gaussian_kernel(sigma);
-    let radius = (kernel.len() / 2) as isize;
-    for (stride, len, lines, step) in [(1usize, cols, rows, cols), (cols, rows, cols, 1usize)] {
-        for line in 0..lines {
-            let base = line * step;
-            scratch.clear();
-            scratch.extend((0..len).map(|i| map[base + i * stride]));
-            for i in 0..len {
-                let mut acc = 0.0;
-                for (k, w) in kernel.iter().enumerate() {
-                    let j = i as isize + k as isize - radius;
-                    if (0..len as isize).contains(&j) {
-                        acc += w * scratch[j as usize];
-                    }
-                }
-                map[base + i * stride] = acc;
-            }
         }
     }
 }

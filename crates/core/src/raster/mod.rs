@@ -16,11 +16,13 @@
 //! - Maps are row-major `rows x cols` arrays of `f64` in Pa: cell `(r, c)` is at
 //!   `r * cols + c`.
 
+mod blur;
 mod clip;
 mod error;
 mod grid;
 mod rasterize;
 
+pub use blur::gaussian_blur;
 pub use error::RasterError;
 pub use grid::{SensorGrid, MAX_GRID_CELLS, PITCH_RANGE_M};
 pub use rasterize::{rasterize, RasterStats, DEGENERATE_PROJECTION_RATIO};

@@ -1,6 +1,5 @@
-//! The `sensor-blur` kernel: the same separable, 3-SD-cut, normalised Gaussian with zero padding
-//! as the synthetic sensor (`stancelab_synth::SensorModel`), so a hidden blur can be undone
-//! exactly.
+//! The Gaussian spread of a measuring system: the synthetic sensor's blur and the `sensor-blur`
+//! effect of the model are this one kernel, so a hidden blur can be matched exactly.
 
 /// Normalised 1-D Gaussian weights for offsets `-radius..=radius`, radius `ceil(3 sigma)`.
 fn gaussian_kernel(sigma: f64) -> Vec<f64> {
@@ -12,19 +11,30 @@ fn gaussian_kernel(sigma: f64) -> Vec<f64> {
     w.iter().map(|x| x / total).collect()
 }
 
-/// Blurs one row-major `rows x cols` map in place (load is kept except what spreads past the
-/// grid's edge). `map.len()` must be `rows * cols`; shorter maps are left unchanged.
-pub(crate) fn blur_map(
+/// Separable Gaussian blur (standard deviation `sigma_cells`, cut at 3 SD, weights summing to
+/// 1, zero padding) of a row-major `rows x cols` map, in place: the total is kept except what
+/// spreads past the grid's edge. A map whose length is not `rows * cols`, or a `sigma_cells`
+/// that is not a positive number, leaves the map unchanged. `scratch` is reused between calls.
+///
+/// ```
+/// use stancelab_core::raster::gaussian_blur;
+/// let mut map = vec![0.0; 49];
+/// map[24] = 1.0; // the centre of a 7 x 7 map
+/// gaussian_blur(&mut map, 7, 7, 0.8, &mut Vec::new());
+/// assert!((map.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+/// assert!(map[24] < 1.0 && map[23] == map[25] && map[17] == map[31]);
+/// ```
+pub fn gaussian_blur(
     map: &mut [f64],
     rows: usize,
     cols: usize,
-    sigma: f64,
+    sigma_cells: f64,
     scratch: &mut Vec<f64>,
 ) {
-    if map.len() != rows * cols || sigma.is_nan() || sigma <= 0.0 {
+    if map.len() != rows.saturating_mul(cols) || sigma_cells.is_nan() || sigma_cells <= 0.0 {
         return;
     }
-    let kernel = gaussian_kernel(sigma);
+    let kernel = gaussian_kernel(sigma_cells);
     let radius = (kernel.len() / 2) as isize;
     for (stride, len, lines, step) in [(1usize, cols, rows, cols), (cols, rows, cols, 1usize)] {
         for line in 0..lines {
