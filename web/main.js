@@ -81,6 +81,17 @@ class Viewer {
         this.redraw();
       });
     }
+    element('drive', HTMLSelectElement).addEventListener('change', (event) => {
+      const session = this.session;
+      if (session === null) return;
+      const value = /** @type {HTMLSelectElement} */ (event.target).value;
+      const drive = value === 'force_plate' || value === 'pressure' ? value : undefined;
+      void this.open(session.bytes, session.fileName, { ...session.options, drive }).catch((error) => {
+        // The trial stays as it was; so does the choice shown.
+        element('drive', HTMLSelectElement).value = session.options.drive ?? '';
+        this.loader.showError(session.fileName, error);
+      });
+    });
     element('stance', HTMLSelectElement).addEventListener('change', (event) => {
       const session = this.session;
       if (session === null) return;
@@ -136,6 +147,7 @@ class Viewer {
       ),
     );
     stance.value = String(next.stanceIndex);
+    element('drive', HTMLSelectElement).value = next.options.drive ?? '';
     byId('notes').replaceChildren(
       ...next.notes.map((note) => {
         const li = document.createElement('li');

@@ -23,6 +23,7 @@ export const INSTANT_TITLES = /** @type {Record<string, string>} */ ({
  * @typedef {object} OpenOptions
  * @property {Record<string, unknown>} [importOptions] `.npy`: pitch_mm, rate_hz, units
  * @property {number} [stance] which stance to compare
+ * @property {'force_plate' | 'pressure'} [drive] where the loads come from (default: automatic)
  * @property {object} [model] a ModelConfig
  */
 
@@ -48,6 +49,7 @@ export class StanceSession {
       /** @type {Record<string, unknown>} */
       const sessionOptions = {};
       if (options.stance !== undefined) sessionOptions.stance = options.stance;
+      if (options.drive !== undefined) sessionOptions.drive = options.drive;
       if (options.model !== undefined) sessionOptions.model = options.model;
       const session = new Session(trial, sessionOptions);
       return new StanceSession(session, fileName, info, bytes, options);

@@ -1,0 +1,49 @@
+// The drive choice of the model panel: the synthetic example (force plate and maps) re-opens
+// driven by its pressure maps and back by its plate; asking the plate-less Tekscan insole for
+// force-plate drive shows the module's message and keeps the trial as it was.
+
+import assert from 'node:assert/strict';
+import { test } from 'node:test';
+
+import { assertStatisticsMatch, openViewer, shownAndModuleStatistics, useBrowser } from './viewer_helpers.mjs';
+
+useBrowser();
+
+/** @param {import('playwright-core').Page} page */
+const sessionDrive = (page) => page.evaluate(() => /** @type {any} */ (window).stancelab.viewer.session.drive);
+
+test('the loads can come from the plate or the maps', async () => {
+  const { page, problems } = await openViewer();
+  assert.equal(await sessionDrive(page), 'force_plate');
+  assert.match((await page.textContent('#trial-drive')) ?? '', /force plate/);
+
+  await page.selectOption('#drive', 'pressure');
+  await page.waitForFunction(() => /** @type {any} */ (window).stancelab.viewer.session.drive === 'pressure', undefined, {
+    timeout: 30_000,
+  });
+  assert.match((await page.textContent('#trial-drive')) ?? '', /pressure/);
+  assertStatisticsMatch(await shownAndModuleStatistics(page));
+
+  await page.selectOption('#drive', 'force_plate');
+  await page.waitForFunction(() => /** @type {any} */ (window).stancelab.viewer.session.drive === 'force_plate', undefined, {
+    timeout: 30_000,
+  });
+  assertStatisticsMatch(await shownAndModuleStatistics(page));
+
+  // The Tekscan insole has no plate: force-plate drive is refused, the trial stays.
+  await page.selectOption('#example', { index: 1 });
+  await page.click('#open-example');
+  await page.waitForFunction(() => document.getElementById('trial-file')?.textContent === 'FrasP01R.asf', undefined, {
+    timeout: 30_000,
+  });
+  const before = await page.evaluate(() => JSON.stringify(/** @type {any} */ (window).stancelab.viewer.session.session.statistics()));
+  await page.selectOption('#drive', 'force_plate');
+  await page.waitForSelector('#load-error:not([hidden])', { timeout: 30_000 });
+  assert.match((await page.textContent('#load-error')) ?? '', /no force plate/);
+  assert.equal(await page.textContent('#trial-file'), 'FrasP01R.asf');
+  assert.equal(await page.inputValue('#drive'), '');
+  const after = await page.evaluate(() => JSON.stringify(/** @type {any} */ (window).stancelab.viewer.session.session.statistics()));
+  assert.equal(after, before, 'the open trial is unchanged');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
