@@ -56,6 +56,8 @@ stage_test_browser() { node --test tests/browser/; }
 # viser page on two documents `stancelab export` writes of the example trial.
 stage_test_companion() {
   local bin="${CARGO_TARGET_DIR:-target}/debug/stancelab" example=test-output/companion/example.dem.results.json
+  # Absolute: the companion runs from companion/.
+  case "$bin" in /*) ;; *) bin="$PWD/$bin" ;; esac
   cargo build -p stancelab-cli
   mkdir -p test-output/companion
   "$bin" export examples/synthetic.stlb --out "$example" >/dev/null
