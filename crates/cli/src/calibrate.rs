@@ -8,9 +8,9 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde_json::json;
 use stancelab_diagnose::{calibrate, CalibrateOptions, Effect};
-use stancelab_pipeline::{prepare, ModelConfig, PrepareOptions};
+use stancelab_pipeline::{ModelConfig, PrepareOptions};
 
-use crate::import::{load, NpyArgs};
+use crate::compare::prepare_file;
 use crate::io;
 
 /// Arguments of `stancelab calibrate`.
@@ -72,16 +72,14 @@ pub fn parse_effects(names: &[String]) -> Result<Vec<Effect>> {
 
 /// Runs the subcommand and returns its JSON.
 pub fn run(args: &CalibrateArgs) -> Result<serde_json::Value> {
-    let (trial, _) = load(&args.trial, &NpyArgs::default())?;
     let name = args.trial.display().to_string();
-    let prepared = prepare(
-        &trial,
+    let prepared = prepare_file(
+        &args.trial,
         &PrepareOptions {
             stance: args.stance,
             ..PrepareOptions::default()
         },
-    )
-    .with_context(|| format!("{name}: preparing the trial"))?;
+    )?;
     let model = start_model(args.model.as_ref())?;
     let effects = parse_effects(&args.effects)?;
     let options = CalibrateOptions {

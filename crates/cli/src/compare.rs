@@ -116,6 +116,12 @@ pub fn group_label(group: &SubjectGroup) -> String {
     }
 }
 
+/// Reads and prepares one trial file, with the file name on every error.
+pub fn prepare_file(file: &Path, options: &PrepareOptions) -> Result<PreparedTrial> {
+    let (trial, _) = load(file, &NpyArgs::default())?;
+    prepare(&trial, options).with_context(|| format!("{}: preparing the trial", file.display()))
+}
+
 /// Prepares and simulates one trial, with the file name on every error.
 pub fn simulate_trial(
     trial: &Trial,

@@ -8,10 +8,10 @@ use anyhow::{Context, Result};
 use clap::Args;
 use serde_json::json;
 use stancelab_diagnose::{diagnose, DiagnoseOptions};
-use stancelab_pipeline::{prepare, PrepareOptions};
+use stancelab_pipeline::PrepareOptions;
 
 use crate::calibrate::start_model;
-use crate::import::{load, NpyArgs};
+use crate::compare::prepare_file;
 
 /// Arguments of `stancelab diagnose`.
 #[derive(Args, Debug)]
@@ -37,16 +37,14 @@ pub struct DiagnoseArgs {
 
 /// Runs the subcommand and returns its JSON.
 pub fn run(args: &DiagnoseArgs) -> Result<serde_json::Value> {
-    let (trial, _) = load(&args.trial, &NpyArgs::default())?;
     let name = args.trial.display().to_string();
-    let prepared = prepare(
-        &trial,
+    let prepared = prepare_file(
+        &args.trial,
         &PrepareOptions {
             stance: args.stance,
             ..PrepareOptions::default()
         },
-    )
-    .with_context(|| format!("{name}: preparing the trial"))?;
+    )?;
     let model = start_model(args.model.as_ref())?;
     let options = DiagnoseOptions {
         min_relative_gain: args.min_gain,
@@ -56,28 +54,14 @@ pub fn run(args: &DiagnoseArgs) -> Result<serde_json::Value> {
     let started = std::time::Instant::now();
     let d = diagnose(&prepared, &model, &options).with_context(|| format!("{name}: diagnosing"))?;
     let seconds = started.elapsed().as_secs_f64();
-    let table = |m| -> Result<serde_json::Value> {
-        let sim = prepared
-            .simulate(m)
-            .with_context(|| format!("{name}: simulating"))?;
-        Ok(serde_json::to_value(
-            prepared
-                .compare(&sim)
-                .with_context(|| format!("{name}: comparing"))?,
-        )?)
-    };
-    Ok(json!({
-        "trial": name,
-        "steps": d.steps,
-        "final_model": d.final_model,
-        "no_missing_effect": d.no_missing_effect,
-        "error_unit": d.error_unit,
-        "base": d.base,
-        "final_calibration": d.final_calibration,
-        "stop": d.stop,
-        "comparison_before": table(&d.base.model)?,
-        "comparison_after": table(&d.final_model)?,
-        "simulations": d.simulations,
-        "seconds": seconds,
-    }))
+    let report = d
+        .report(&prepared)
+        .with_context(|| format!("{name}: comparing before and after"))?
+        .report;
+    let mut out = serde_json::to_value(report)?;
+    if let Some(map) = out.as_object_mut() {
+        map.insert("trial".to_owned(), json!(name));
+        map.insert("seconds".to_owned(), json!(seconds));
+    }
+    Ok(out)
 }

@@ -7,7 +7,7 @@ use clap::Args;
 use serde::Serialize;
 use stancelab_compare::{detect_stances, StanceInterval, StanceThresholds};
 use stancelab_trial::kinetics::{FootMarkers, ForcePlate, Markers};
-use stancelab_trial::{MeasuredPressure, SensorLayout, Trial};
+use stancelab_trial::{MeasuredPressure, Trial};
 
 use crate::import::{load, NpyArgs};
 
@@ -98,20 +98,13 @@ fn stances(force_n: &[f64], rate_hz: f64, t0_s: f64, what: &str) -> Result<Vec<S
 }
 
 fn pressure_info(p: &MeasuredPressure, index: usize) -> Result<PressureInfo> {
-    let (layout, row, col, area) = match &p.layout {
-        SensorLayout::Grid {
-            row_pitch_m,
-            col_pitch_m,
-            sensor_area_m2,
-        } => (
-            "grid",
-            Some(row_pitch_m * 1e3),
-            Some(col_pitch_m * 1e3),
-            Some(sensor_area_m2 * 1e6),
-        ),
-        SensorLayout::Sites(_) => ("sites", None, None, None),
-        SensorLayout::Unmapped => ("unmapped", None, None, None),
-    };
+    let grid = p.layout.grid_mm();
+    let (layout, row, col, area) = (
+        p.layout.kind(),
+        grid.map(|g| g.0),
+        grid.map(|g| g.1),
+        grid.map(|g| g.2),
+    );
     // Unmapped sensor lists have no areas, hence no force.
     let force = p.total_force_series_n().ok();
     let stances = match &force {

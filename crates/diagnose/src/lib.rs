@@ -18,6 +18,7 @@ pub mod forward;
 pub mod lm;
 pub mod objective;
 pub mod params;
+mod report;
 pub mod signatures;
 
 pub use calibrate::{calibrate, CalibrateOptions, Calibration, Estimate};
@@ -29,3 +30,4 @@ pub use error::DiagnoseError;
 pub use forward::Forward;
 pub use objective::Objective;
 pub use params::{Effect, Param};
+pub use report::{DiagnosisReport, ReportedDiagnosis};

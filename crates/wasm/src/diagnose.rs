@@ -3,7 +3,7 @@
 //! after as one `Float32Array` per frame (kPa, simulated minus measured, row-major).
 
 use stancelab_diagnose::{diagnose_with_progress, DiagnoseOptions, Diagnosis, Progress};
-use stancelab_pipeline::{prepare, ModelConfig, PrepareOptions, PreparedTrial};
+use stancelab_pipeline::{prepare, ModelConfig, PrepareOptions, PreparedTrial, Simulation};
 use wasm_bindgen::prelude::{wasm_bindgen, JsError, JsValue};
 
 use crate::js::from_js;
@@ -23,10 +23,9 @@ pub struct DiagnoseResult {
 
 fn residuals_kpa(
     prepared: &PreparedTrial,
-    model: &ModelConfig,
+    sim: &Simulation,
     frames: &[usize],
 ) -> Result<Vec<f32>, String> {
-    let sim = prepared.simulate(model).map_err(|e| e.to_string())?;
     let cells = prepared.measured.rows * prepared.measured.cols;
     let mut out = Vec::with_capacity(frames.len() * cells);
     for &f in frames {
@@ -58,28 +57,14 @@ pub fn run(
             .map_err(|e| e.to_string())?;
     let frames: Vec<usize> =
         (prepared.stance.first..prepared.stance.end.min(prepared.measured.frame_count())).collect();
-    let before_kpa = residuals_kpa(&prepared, &d.base.model, &frames)?;
-    let after_kpa = residuals_kpa(&prepared, &d.final_model, &frames)?;
-    let compare = |m: &ModelConfig| -> Result<serde_json::Value, String> {
-        let sim = prepared.simulate(m).map_err(|e| e.to_string())?;
-        let c = prepared.compare(&sim).map_err(|e| e.to_string())?;
-        serde_json::to_value(c).map_err(|e| e.to_string())
-    };
-    let json = serde_json::json!({
-        "steps": d.steps,
-        "final_model": d.final_model,
-        "no_missing_effect": d.no_missing_effect,
-        "error_unit": d.error_unit,
-        "base": d.base,
-        "final_calibration": d.final_calibration,
-        "stop": d.stop,
-        "comparison_before": compare(&d.base.model)?,
-        "comparison_after": compare(&d.final_model)?,
-        "simulations": d.simulations,
-    });
+    let final_model_json = serde_json::to_string(&d.final_model).map_err(|e| e.to_string())?;
+    let reported = d.report(&prepared).map_err(|e| e.to_string())?;
+    let before_kpa = residuals_kpa(&prepared, &reported.before, &frames)?;
+    let after_kpa = residuals_kpa(&prepared, &reported.after, &frames)?;
+    let json = serde_json::to_string(&reported.report).map_err(|e| e.to_string())?;
     Ok(DiagnoseResult {
-        json: json.to_string(),
-        final_model_json: serde_json::to_string(&d.final_model).map_err(|e| e.to_string())?,
+        json,
+        final_model_json,
         rows: prepared.measured.rows,
         cols: prepared.measured.cols,
         frames,

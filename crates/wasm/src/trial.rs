@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use stancelab_trial::kinetics::{grf_force_plates, read_c3d, read_mot, read_trc, KineticsError};
 use stancelab_trial::{
     detect_format, import_pressure, AnteriorDirection, ImportOptions, NpyOptions, PressureFormat,
-    PressureUnit, Provenance, SensorLayout, Side, Subject, TrialError,
+    PressureUnit, Provenance, Side, Subject, TrialError,
 };
 use thiserror::Error;
 use wasm_bindgen::prelude::{wasm_bindgen, JsError, JsValue};
@@ -352,20 +352,13 @@ pub struct PressureInfo {
 
 impl PressureInfo {
     fn of(p: &stancelab_trial::MeasuredPressure) -> Self {
-        let (layout, row, col, area) = match &p.layout {
-            SensorLayout::Grid {
-                row_pitch_m,
-                col_pitch_m,
-                sensor_area_m2,
-            } => (
-                "grid",
-                Some(row_pitch_m * 1e3),
-                Some(col_pitch_m * 1e3),
-                Some(sensor_area_m2 * 1e6),
-            ),
-            SensorLayout::Sites(_) => ("sites", None, None, None),
-            SensorLayout::Unmapped => ("unmapped", None, None, None),
-        };
+        let grid = p.layout.grid_mm();
+        let (layout, row, col, area) = (
+            p.layout.kind(),
+            grid.map(|g| g.0),
+            grid.map(|g| g.1),
+            grid.map(|g| g.2),
+        );
         Self {
             rows: p.rows,
             cols: p.cols,

@@ -38,6 +38,30 @@ pub enum SensorLayout {
 }
 
 impl SensorLayout {
+    /// `grid`, `sites` or `unmapped`, as `stancelab info` and the wasm `info()` name it.
+    #[must_use]
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::Grid { .. } => "grid",
+            Self::Sites(_) => "sites",
+            Self::Unmapped => "unmapped",
+        }
+    }
+
+    /// Row pitch (mm), column pitch (mm) and sensor area (mm2) of a grid, as people read them;
+    /// `None` for site lists and unmapped sensors.
+    #[must_use]
+    pub fn grid_mm(&self) -> Option<(f64, f64, f64)> {
+        match self {
+            Self::Grid {
+                row_pitch_m,
+                col_pitch_m,
+                sensor_area_m2,
+            } => Some((row_pitch_m * 1e3, col_pitch_m * 1e3, sensor_area_m2 * 1e6)),
+            _ => None,
+        }
+    }
+
     /// Area of cell `cell` (row-major index), m2; `None` for an unmapped list or an index past a site list.
     #[must_use]
     pub fn cell_area_m2(&self, cell: usize) -> Option<f64> {
