@@ -105,9 +105,14 @@ if [ "$want_browser" = 1 ]; then
   if [ "$(cat "$venv_stamp" 2>/dev/null)" != "$want_venv" ]; then
     missing+=("companion venv ($venv)")
     if [ "$check_only" = 0 ]; then
-      have python3 || die "python3 is needed for the companion: install Python 3.10 or newer"
+      if ! have python3; then
+        log "installing Debian's python3 for the companion"
+        as_root apt-get update -qq
+        as_root apt-get install -y -qq python3 >/dev/null
+      fi
       log "installing the companion's Python packages into $venv"
       python3 -m venv "$venv" 2>/dev/null || {
+        as_root apt-get update -qq
         as_root apt-get install -y -qq python3-venv >/dev/null
         python3 -m venv "$venv"
       }
