@@ -246,3 +246,84 @@ fn left_and_right_feet_give_mirrored_loads() {
     assert!((ca.x - cb.x).abs() < 1e-9 && (ca.y + cb.y).abs() < 1e-9);
     assert!((sa.contact_area_m2 - sb.contact_area_m2).abs() < 1e-12);
 }
+
+/// A centre of pressure the foot cannot reach (measured 3 cm beyond the toe tip of a flat foot
+/// carrying 300 N): the vertical force is still matched to the solver's tolerance, the solved
+/// centre of pressure moves towards the measured one, and the solved pose is a smooth function
+/// of the stiffness. Before the least-squares fallback Newton stalled wherever its step search
+/// first failed, and a 1e-7 change of ln k moved the foot by up to 1.4 mm on a synthetic push-off (a calibration's
+/// finite differences then saw where the search gave up, not the model).
+#[test]
+fn unreachable_centre_of_pressure_matches_force_and_is_smooth() {
+    let sole = sole(Side::Right);
+    let elements = ContactElements::from_sole(&sole).unwrap();
+    let frames: Vec<LoadFrame> = (0..3)
+        .map(|k| LoadFrame {
+            t_s: 0.01 * k as f64,
+            vertical_force_n: 300.0,
+            cop_m: DVec2::new(0.30, 0.0),
+            start: Pose::at_rest(DVec3::new(0.0, 0.0, 0.01), DQuat::IDENTITY),
+            mtp_angle_rad: None,
+        })
+        .collect();
+    let solve = |k: f64| {
+        let law = NormalLaw::Linear(LinearSpringDamper {
+            stiffness_pa_per_m: k,
+            dissipation_s_per_m: 0.0,
+        });
+        let model = ContactModel::new(
+            law,
+            Friction::None,
+            &elements,
+            &ElementProperties::default(),
+        )
+        .unwrap();
+        simulate_load_driven(
+            &model,
+            &elements,
+            None,
+            &frames,
+            &LoadDrivenOptions::default(),
+            false,
+        )
+        .unwrap()
+    };
+    let a = solve(4e7);
+    // Steps of 1 % of k, a calibration's finite-difference step.
+    let b = solve(4e7 * 1.01);
+    let c = solve(4e7 * 1.01 * 1.01);
+    let toe_x = sole
+        .mesh
+        .positions
+        .iter()
+        .map(|v| v.x)
+        .fold(f64::NEG_INFINITY, f64::max);
+    for k in 0..frames.len() {
+        let s = &a.frames[k];
+        assert!(
+            (s.force_n.z - 300.0).abs() < 300.0 * 1e-6,
+            "frame {k}: force {} N",
+            s.force_n.z
+        );
+        let cop = s.cop_m.unwrap();
+        // Pitched onto the toe tip: the centre of pressure is in its last 3 cm.
+        assert!(
+            cop.x > toe_x - 0.03 && cop.x <= toe_x + 1e-9,
+            "frame {k}: cop x {} m, toe tip {toe_x} m",
+            cop.x
+        );
+        // Smooth: equal steps of ln k move the pose by nearly equal amounts (second
+        // difference far below the first).
+        let (za, zb, zc) = (
+            a.kinematics[k].foot.position_m.z,
+            b.kinematics[k].foot.position_m.z,
+            c.kinematics[k].foot.position_m.z,
+        );
+        let first = (zb - za).abs();
+        let second = (zc - 2.0 * zb + za).abs();
+        assert!(
+            second <= 0.1 * first + 1e-12,
+            "frame {k}: second difference {second} m against first {first} m"
+        );
+    }
+}

@@ -4,6 +4,7 @@
 //! cargo run --release -p stancelab-diagnose --example suite > crates/diagnose/REPORT.md
 //! SUITE_SPEED_ONLY=1 cargo run --release -p stancelab-diagnose --example suite   # speed only
 //! SUITE_QUICK=1 ...     # subject S1 at 2 kPa only; SUITE_PARTIAL=FILE rewrites FILE per case
+//! SUITE_ONLY=S2:6:toe-flexion,S1:6:none ...   # only these cases (subject:noise kPa:hidden)
 //! ```
 
 #[path = "../tests/suite/mod.rs"]
@@ -23,9 +24,21 @@ fn main() {
         return;
     }
     let quick = std::env::var("SUITE_QUICK").is_ok();
+    let only: Option<Vec<String>> = std::env::var("SUITE_ONLY")
+        .ok()
+        .map(|v| v.split(',').map(str::to_owned).collect());
+    let key = |c: &suite::Case| {
+        format!(
+            "{}:{}:{}",
+            c.subject.name,
+            c.noise_pa * 1e-3,
+            suite::names(&c.hidden)
+        )
+    };
     let cases: Vec<_> = suite::full_suite()
         .into_iter()
         .filter(|c| !quick || (c.subject.name == "S1" && c.noise_pa == suite::NOISE_PA[0]))
+        .filter(|c| only.as_ref().is_none_or(|o| o.contains(&key(c))))
         .collect();
     // Subject/noise rounds of every effect, so that a run cut short still covers every effect.
     let mut cases = cases;

@@ -54,6 +54,8 @@ pub struct Calibration {
     pub frames_held_out: usize,
     /// Support cells.
     pub cells: usize,
+    /// Sensor noise SD the simulated maps were read through ([`Objective::with_noise`]), kPa.
+    pub noise_sd_kpa: f64,
     /// Optimiser iterations (Jacobians) over all starts.
     pub iterations: usize,
     /// Contact simulations run.
@@ -95,7 +97,7 @@ fn model_at(base: &ModelConfig, params: &[Param], x: &[f64]) -> ModelConfig {
 /// The pipeline's for a model that cannot be simulated; [`DiagnoseError::Fit`] for start
 /// vectors of the wrong length.
 pub fn fit(
-    forward: &mut Forward<'_>,
+    forward: &Forward<'_>,
     objective: &Objective,
     base: &ModelConfig,
     effects: &[Effect],
@@ -119,7 +121,7 @@ pub fn fit(
 /// # Errors
 /// As [`fit`].
 pub fn fit_some(
-    forward: &mut Forward<'_>,
+    forward: &Forward<'_>,
     objective: &Objective,
     base: &ModelConfig,
     effects: &[Effect],
@@ -131,7 +133,7 @@ pub fn fit_some(
     let measured = &forward.prepared().measured;
     let mut best: Option<crate::lm::LmFit> = None;
     let mut iterations = 0;
-    let before = forward.simulations;
+    let before = forward.simulations();
     for start in starts {
         let fit = minimise(
             |x, out| {
@@ -195,8 +197,9 @@ pub fn fit_some(
         frames_fit: objective.fit_frames.len(),
         frames_held_out: objective.held_frames.len(),
         cells: objective.cells.len(),
+        noise_sd_kpa: objective.noise_pa * 1e-3,
         iterations,
-        simulations: forward.simulations - before,
+        simulations: forward.simulations() - before,
         model,
     })
 }
@@ -247,15 +250,8 @@ pub fn calibrate(
         }
         None => prepared,
     };
-    let objective = Objective::new(prepared)?;
-    let mut forward = Forward::new(prepared);
+    let forward = Forward::new(prepared);
+    let objective = Objective::new(prepared)?.with_estimated_noise(&forward, model)?;
     let starts = starts_for(model, effects, objective.max_measured_pa);
-    fit(
-        &mut forward,
-        &objective,
-        model,
-        effects,
-        &starts,
-        &options.lm,
-    )
+    fit(&forward, &objective, model, effects, &starts, &options.lm)
 }

@@ -123,25 +123,6 @@ pub struct Diagnosis {
     pub simulations: usize,
 }
 
-fn residual_field(
-    objective: &Objective,
-    measured: &stancelab_compare::MapSeries,
-    simulated: &stancelab_compare::MapSeries,
-    frames: &[usize],
-) -> Vec<f64> {
-    let n = measured.rows * measured.cols;
-    let mut out = vec![0.0; frames.len() * n];
-    let mut r = Vec::with_capacity(objective.cells.len());
-    for (k, &f) in frames.iter().enumerate() {
-        r.clear();
-        objective.residuals_kpa(measured, simulated, &[f], &mut r);
-        for (&i, v) in objective.cells.iter().zip(&r) {
-            out[k * n + i] = *v;
-        }
-    }
-    out
-}
-
 fn bic(c: &Calibration, residuals: usize) -> f64 {
     let n = residuals.max(1) as f64;
     let rss = c.rmse_fit_kpa.powi(2) * n;
@@ -150,7 +131,7 @@ fn bic(c: &Calibration, residuals: usize) -> f64 {
 }
 
 fn evidence(
-    forward: &mut Forward<'_>,
+    forward: &Forward<'_>,
     objective: &Objective,
     current: &Calibration,
     options: &DiagnoseOptions,
@@ -160,7 +141,9 @@ fn evidence(
     let measured = &prepared.measured;
     let maps = forward.maps(&current.model, &objective.all_frames())?;
     let frames = objective.all_frames();
-    let values = residual_field(objective, measured, &maps, &frames);
+    // The test and the noise floor read the residual through the hard threshold: where both
+    // maps read 0 the residual is 0, as the noise model of the test assumes.
+    let values = objective.residual_field(measured, &maps, &frames);
     let clusters = cluster_test(
         &Field {
             values_kpa: &values,
@@ -190,15 +173,11 @@ fn evidence(
     let mut candidates = Vec::new();
     let mut best: Option<Calibration> = None;
     if significant {
-        for (done, effect) in Effect::ALL.into_iter().enumerate() {
-            if current.effects.contains(&effect) {
-                continue;
-            }
-            progress(&Progress {
-                step: current.effects.len(),
-                stage: format!("trying {}", effect.name()),
-                fraction_of_step: done as f64 / Effect::ALL.len() as f64,
-            });
+        let todo: Vec<Effect> = Effect::ALL
+            .into_iter()
+            .filter(|e| !current.effects.contains(e))
+            .collect();
+        let screen_one = |effect: Effect| -> Result<Calibration, DiagnoseError> {
             let mut effects = current.effects.clone();
             effects.push(effect);
             // Screening: the stiffness and the new effect's parameters, the rest held at the
@@ -215,7 +194,7 @@ fn evidence(
                 .into_iter()
                 .map(|s| std::iter::once(k).chain(s).collect())
                 .collect();
-            let c = fit_some(
+            fit_some(
                 forward,
                 objective,
                 &current.model,
@@ -223,7 +202,16 @@ fn evidence(
                 &params,
                 &starts,
                 &screen,
-            )?;
+            )
+        };
+        let screened = screen_all(&todo, screen_one, &mut |done, effect| {
+            progress(&Progress {
+                step: current.effects.len(),
+                stage: format!("trying {}", effect.name()),
+                fraction_of_step: done as f64 / todo.len().max(1) as f64,
+            });
+        })?;
+        for (effect, c) in todo.iter().copied().zip(screened) {
             if best
                 .as_ref()
                 .is_none_or(|b| c.rmse_held_out_kpa < b.rmse_held_out_kpa)
@@ -251,6 +239,37 @@ fn evidence(
         significant,
         best,
     ))
+}
+
+/// Screens every effect of `todo` with `screen`: all at once on native targets (rayon), one
+/// after the other in wasm, calling `progress(done, effect)` before each (natively once, for
+/// the first). Results are in `todo`'s order either way.
+fn screen_all<F>(
+    todo: &[Effect],
+    screen: F,
+    progress: &mut dyn FnMut(usize, Effect),
+) -> Result<Vec<Calibration>, DiagnoseError>
+where
+    F: Fn(Effect) -> Result<Calibration, DiagnoseError> + Sync,
+{
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        use rayon::prelude::*;
+        if let Some(first) = todo.first() {
+            progress(0, *first);
+        }
+        todo.par_iter().map(|e| screen(*e)).collect()
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        todo.iter()
+            .enumerate()
+            .map(|(done, e)| {
+                progress(done, *e);
+                screen(*e)
+            })
+            .collect()
+    }
 }
 
 /// `model` with the screened candidate's parameters set (the start of its full refit).
@@ -313,8 +332,8 @@ pub fn diagnose_with_progress(
         }
         None => prepared,
     };
-    let objective = Objective::new(prepared)?;
-    let mut forward = Forward::new(prepared);
+    let forward = Forward::new(prepared);
+    let objective = Objective::new(prepared)?.with_estimated_noise(&forward, model)?;
     let mut effects: Vec<Effect> = Effect::ALL
         .into_iter()
         .filter(|e| {
@@ -332,7 +351,7 @@ pub fn diagnose_with_progress(
     });
     let starts = starts_for(model, &effects, objective.max_measured_pa);
     let base = fit(
-        &mut forward,
+        &forward,
         &objective,
         model,
         &effects,
@@ -343,7 +362,7 @@ pub fn diagnose_with_progress(
     let mut steps = Vec::new();
     loop {
         let (ev, significant, best_fit) =
-            evidence(&mut forward, &objective, &current, options, progress)?;
+            evidence(&forward, &objective, &current, options, progress)?;
         let best = ev.candidates.first().cloned();
         let accept = significant
             && steps.len() < options.max_steps
@@ -359,7 +378,7 @@ pub fn diagnose_with_progress(
                 final_model: current.model.clone(),
                 final_calibration: current,
                 base,
-                simulations: forward.simulations,
+                simulations: forward.simulations(),
             });
         };
         let _ = best_fit;
@@ -371,7 +390,7 @@ pub fn diagnose_with_progress(
             objective.max_measured_pa,
         );
         let next = fit(
-            &mut forward,
+            &forward,
             &objective,
             &current.model,
             &effects,

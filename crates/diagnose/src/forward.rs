@@ -3,6 +3,9 @@
 //! measured grid and interpolated to the measured frame times) restricted to the frames a
 //! residual needs, with the last contact simulation reused when only sensor effects change.
 
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
 use stancelab_compare::MapSeries;
 use stancelab_core::geometry::Segment;
 use stancelab_core::raster::rasterize;
@@ -57,12 +60,19 @@ fn element_forces(
         .collect()
 }
 
-/// Simulates models of one prepared trial.
+/// Contact simulations kept for sensor-only changes (a candidate's screening and the
+/// parallel Jacobian columns of sensor parameters reuse them).
+const CACHE_ENTRIES: usize = 8;
+
+/// One cached contact simulation: the contact-only model, the frames and their maps.
+type CacheEntry = (ModelConfig, Vec<usize>, MapSeries);
+
+/// Simulates models of one prepared trial. Shared between threads: the cache of recent contact
+/// simulations sits behind a lock and the count is atomic.
 pub struct Forward<'a> {
     prepared: &'a PreparedTrial,
-    cache: Option<(ModelConfig, Vec<usize>, MapSeries)>,
-    /// Contact simulations run so far.
-    pub simulations: usize,
+    cache: Mutex<Vec<CacheEntry>>,
+    simulations: AtomicUsize,
 }
 
 impl<'a> Forward<'a> {
@@ -71,8 +81,8 @@ impl<'a> Forward<'a> {
     pub fn new(prepared: &'a PreparedTrial) -> Self {
         Self {
             prepared,
-            cache: None,
-            simulations: 0,
+            cache: Mutex::new(Vec::with_capacity(CACHE_ENTRIES)),
+            simulations: AtomicUsize::new(0),
         }
     }
 
@@ -82,24 +92,36 @@ impl<'a> Forward<'a> {
         self.prepared
     }
 
+    /// Contact simulations run so far.
+    #[must_use]
+    pub fn simulations(&self) -> usize {
+        self.simulations.load(Ordering::Relaxed)
+    }
+
     /// The simulated maps of `model` at the measured `frames` (other frames are zero), Pa, on
     /// the measured grid; the same values as the pipeline's simulation at those frames.
     ///
     /// # Errors
     /// The pipeline's, for a model it cannot simulate.
-    pub fn maps(
-        &mut self,
-        model: &ModelConfig,
-        frames: &[usize],
-    ) -> Result<MapSeries, DiagnoseError> {
+    pub fn maps(&self, model: &ModelConfig, frames: &[usize]) -> Result<MapSeries, DiagnoseError> {
         let mut contact_only = model.clone();
         contact_only.effects = model.effects.without_sensor();
-        let mut maps = match &self.cache {
-            Some((m, f, maps)) if *m == contact_only && f == frames => maps.clone(),
-            _ => {
+        let cached = self.cache.lock().ok().and_then(|c| {
+            c.iter()
+                .find(|(m, f, _)| *m == contact_only && f == frames)
+                .map(|(_, _, maps)| maps.clone())
+        });
+        let mut maps = match cached {
+            Some(maps) => maps,
+            None => {
                 let maps = self.simulate(&contact_only, frames)?;
-                self.simulations += 1;
-                self.cache = Some((contact_only, frames.to_vec(), maps.clone()));
+                self.simulations.fetch_add(1, Ordering::Relaxed);
+                if let Ok(mut c) = self.cache.lock() {
+                    if c.len() >= CACHE_ENTRIES {
+                        c.remove(0);
+                    }
+                    c.push((contact_only, frames.to_vec(), maps.clone()));
+                }
                 maps
             }
         };

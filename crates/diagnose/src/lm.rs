@@ -118,55 +118,95 @@ fn normal_equations(jac: &[Vec<f64>], r: &[f64]) -> (Vec<f64>, Vec<f64>) {
     (jtj, jtr)
 }
 
-/// Forward-difference Jacobian columns of `f` at `x` (residuals `r` there).
-fn jacobian<F>(
-    f: &mut F,
-    unknowns: &[Unknown],
-    x: &[f64],
-    r: &[f64],
-    jac: &mut [Vec<f64>],
-    evaluations: &mut usize,
-) -> Result<(), DiagnoseError>
+/// Residuals of `f` at each of `points`, in order: in parallel on native targets (rayon), one
+/// after the other in wasm. `f` is deterministic, so the result does not depend on which.
+fn evaluate_all<F>(f: &F, points: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, DiagnoseError>
 where
-    F: FnMut(&[f64], &mut Vec<f64>) -> Result<(), DiagnoseError>,
+    F: Fn(&[f64], &mut Vec<f64>) -> Result<(), DiagnoseError> + Sync,
 {
-    let n = r.len();
-    for ((j, u), col) in unknowns.iter().enumerate().zip(jac.iter_mut()) {
-        let mut xh = x.to_vec();
-        let h = if x[j] + u.step <= u.upper {
-            u.step
-        } else {
-            -u.step
-        };
-        xh[j] += h;
-        let mut rh = Vec::with_capacity(n);
-        f(&xh, &mut rh)?;
-        *evaluations += 1;
-        if rh.len() != n {
-            return Err(DiagnoseError::Fit {
-                reason: format!("residual count changed from {n} to {}", rh.len()),
-            });
-        }
-        *col = rh.iter().zip(r).map(|(a, b)| (a - b) / h).collect();
+    let one = |x: &Vec<f64>| {
+        let mut r = Vec::new();
+        f(x, &mut r).map(|()| r)
+    };
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        use rayon::prelude::*;
+        points.par_iter().map(one).collect()
     }
-    Ok(())
+    #[cfg(target_arch = "wasm32")]
+    {
+        points.iter().map(one).collect()
+    }
 }
+
+/// Whether residuals are evaluated in parallel (then the Jacobian at a trial point is computed
+/// together with the trial, and thrown away if the step is rejected).
+fn parallel() -> bool {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        rayon::current_num_threads() > 1
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        false
+    }
+}
+
+/// The forward-difference points about `x` (taken backwards at an upper bound) and their steps.
+fn difference_points(unknowns: &[Unknown], x: &[f64]) -> (Vec<Vec<f64>>, Vec<f64>) {
+    unknowns
+        .iter()
+        .enumerate()
+        .map(|(j, u)| {
+            let h = if x[j] + u.step <= u.upper {
+                u.step
+            } else {
+                -u.step
+            };
+            let mut xh = x.to_vec();
+            xh[j] += h;
+            (xh, h)
+        })
+        .unzip()
+}
+
+/// Jacobian columns from the residuals `rh` at the difference points of [`difference_points`].
+fn columns(r: &[f64], rh: &[Vec<f64>], steps: &[f64]) -> Result<Vec<Vec<f64>>, DiagnoseError> {
+    rh.iter()
+        .zip(steps)
+        .map(|(rh, h)| {
+            if rh.len() != r.len() {
+                return Err(DiagnoseError::Fit {
+                    reason: format!("residual count changed from {} to {}", r.len(), rh.len()),
+                });
+            }
+            Ok(rh.iter().zip(r).map(|(a, b)| (a - b) / h).collect())
+        })
+        .collect()
+}
+
+/// Steps smaller than this fraction of every unknown's difference step are below what the
+/// forward-difference Jacobian resolves: the fit has converged.
+const STEP_RESOLUTION: f64 = 0.1;
 
 /// Minimises the sum of squares of `f`'s residuals from `x0` within `unknowns`' boxes.
 ///
-/// `f(x, out)` fills `out` with the residuals at `x` (always the same count).
+/// `f(x, out)` fills `out` with the residuals at `x` (always the same count). Stops after
+/// `options.max_iterations` Jacobians, when a kept step lowers `S` by less than
+/// `options.relative_tolerance`, or when the proposed step is below a tenth of every
+/// difference step (the Jacobian cannot see finer).
 ///
 /// # Errors
 /// [`DiagnoseError::Fit`] when `x0` does not match `unknowns` or the residual count changes;
 /// the errors of `f`.
 pub fn minimise<F>(
-    mut f: F,
+    f: F,
     x0: &[f64],
     unknowns: &[Unknown],
     options: &LmOptions,
 ) -> Result<LmFit, DiagnoseError>
 where
-    F: FnMut(&[f64], &mut Vec<f64>) -> Result<(), DiagnoseError>,
+    F: Fn(&[f64], &mut Vec<f64>) -> Result<(), DiagnoseError> + Sync,
 {
     let p = unknowns.len();
     if x0.len() != p {
@@ -179,69 +219,136 @@ where
             *v = v.clamp(u.lower, u.upper);
         }
     };
+    let speculate = parallel();
     let mut x = x0.to_vec();
     clamp(&mut x);
-    let mut r = Vec::new();
-    f(&x, &mut r)?;
+    let mut evaluations = 0;
+    let mut iterations = 0;
+    // The residuals at x, and the Jacobian there when known.
+    let (mut r, mut jac) = {
+        let (mut points, steps) = difference_points(unknowns, &x);
+        let with_jacobian = speculate && p > 0 && options.max_iterations > 0;
+        if !with_jacobian {
+            points.clear();
+        }
+        points.insert(0, x.clone());
+        let mut all = evaluate_all(&f, &points)?;
+        evaluations += all.len();
+        let r = all.remove(0);
+        let jac = if with_jacobian {
+            iterations += 1;
+            Some(columns(&r, &all, &steps)?)
+        } else {
+            None
+        };
+        (r, jac)
+    };
     let n = r.len();
     let mut cost = sum_squares(&r);
-    let mut evaluations = 1;
-    let mut iterations = 0;
     let mut lambda = options.initial_lambda;
-    let mut jac: Vec<Vec<f64>> = vec![Vec::new(); p];
-    let mut trial_r = Vec::with_capacity(n);
-    let mut need_jacobian = true;
-    while iterations < options.max_iterations && p > 0 {
-        if need_jacobian {
-            jacobian(&mut f, unknowns, &x, &r, &mut jac, &mut evaluations)?;
-            iterations += 1;
-            need_jacobian = false;
-        }
-        let (jtj, jtr) = normal_equations(&jac, &r);
-        let mut a = jtj.clone();
-        for i in 0..p {
-            a[i * p + i] += lambda * jtj[i * p + i].max(1e-12);
-        }
-        let minus_g: Vec<f64> = jtr.iter().map(|v| -v).collect();
-        let Some(delta) = cholesky_solve(&a, &minus_g) else {
-            lambda *= 4.0;
-            if lambda > 1e8 {
-                break;
+    // With no unknowns there is nothing to step.
+    while p > 0 && lambda <= 1e8 {
+        let jacobian = match jac.take() {
+            Some(j) => j,
+            None => {
+                if iterations >= options.max_iterations {
+                    break;
+                }
+                let (points, steps) = difference_points(unknowns, &x);
+                let rh = evaluate_all(&f, &points)?;
+                evaluations += rh.len();
+                iterations += 1;
+                columns(&r, &rh, &steps)?
             }
-            continue;
         };
-        let mut xt: Vec<f64> = x.iter().zip(&delta).map(|(a, d)| a + d).collect();
-        clamp(&mut xt);
-        if xt == x {
-            break;
-        }
-        trial_r.clear();
-        f(&xt, &mut trial_r)?;
-        evaluations += 1;
-        let trial_cost = sum_squares(&trial_r);
-        if trial_cost < cost {
-            let gain = (cost - trial_cost) / cost.max(f64::MIN_POSITIVE);
-            x = xt;
-            std::mem::swap(&mut r, &mut trial_r);
-            cost = trial_cost;
-            lambda = (lambda / 3.0).max(1e-9);
-            need_jacobian = true;
-            if gain < options.relative_tolerance {
+        let (jtj, jtr) = normal_equations(&jacobian, &r);
+        let minus_g: Vec<f64> = jtr.iter().map(|v| -v).collect();
+        // Damping loop at this Jacobian: until a step lowers S.
+        let mut kept = None;
+        let mut stop = false;
+        while lambda <= 1e8 {
+            let mut a = jtj.clone();
+            for i in 0..p {
+                a[i * p + i] += lambda * jtj[i * p + i].max(1e-12);
+            }
+            let Some(delta) = cholesky_solve(&a, &minus_g) else {
+                lambda *= 4.0;
+                continue;
+            };
+            let mut xt: Vec<f64> = x.iter().zip(&delta).map(|(a, d)| a + d).collect();
+            clamp(&mut xt);
+            let resolved = xt
+                .iter()
+                .zip(&x)
+                .zip(unknowns)
+                .any(|((a, b), u)| (a - b).abs() > STEP_RESOLUTION * u.step);
+            if !resolved {
+                stop = true;
                 break;
             }
-        } else {
+            // The trial point, and (in parallel) the Jacobian there in case it is kept.
+            let more = speculate && iterations < options.max_iterations;
+            let (mut points, steps) = difference_points(unknowns, &xt);
+            if !more {
+                points.clear();
+            }
+            points.insert(0, xt.clone());
+            let mut all = evaluate_all(&f, &points)?;
+            evaluations += all.len();
+            let trial_r = all.remove(0);
+            if trial_r.len() != n {
+                return Err(DiagnoseError::Fit {
+                    reason: format!("residual count changed from {n} to {}", trial_r.len()),
+                });
+            }
+            let trial_cost = sum_squares(&trial_r);
+            if trial_cost < cost {
+                let gain = (cost - trial_cost) / cost.max(f64::MIN_POSITIVE);
+                let next_jac = if more {
+                    iterations += 1;
+                    Some(columns(&trial_r, &all, &steps)?)
+                } else {
+                    None
+                };
+                kept = Some((xt, trial_r, trial_cost, next_jac));
+                lambda = (lambda / 3.0).max(1e-9);
+                stop = gain < options.relative_tolerance;
+                break;
+            }
             lambda *= 4.0;
-            if lambda > 1e8 {
+        }
+        match kept {
+            Some((xt, trial_r, trial_cost, next_jac)) => {
+                x = xt;
+                r = trial_r;
+                cost = trial_cost;
+                jac = next_jac;
+                if stop {
+                    break;
+                }
+            }
+            None => {
+                // Converged (step below resolution) or no step lowers S: keep this Jacobian
+                // for the uncertainty.
+                jac = Some(jacobian);
+                let _ = stop;
                 break;
             }
         }
     }
-    // Uncertainty from the Jacobian at the optimum (recomputed if the last step moved x).
-    if need_jacobian && p > 0 {
-        jacobian(&mut f, unknowns, &x, &r, &mut jac, &mut evaluations)?;
-    }
+    // Uncertainty from the Jacobian at the optimum (computed if the last step moved x).
+    let jacobian = match jac {
+        Some(j) => j,
+        None if p > 0 => {
+            let (points, steps) = difference_points(unknowns, &x);
+            let rh = evaluate_all(&f, &points)?;
+            evaluations += rh.len();
+            columns(&r, &rh, &steps)?
+        }
+        None => Vec::new(),
+    };
     let standard_error = if p > 0 && n > p {
-        let (jtj, _) = normal_equations(&jac, &r);
+        let (jtj, _) = normal_equations(&jacobian, &r);
         let s2 = cost / (n - p) as f64;
         (0..p)
             .map(|i| {

@@ -28,7 +28,7 @@ fn fit_frames_equal_the_pipeline_simulation() {
     model.effects.sensor_blur = Some(SensorBlur { sigma_cells: 0.8 });
     let objective = Objective::new(&prepared).unwrap();
     let pipeline = prepared.simulate(&model).unwrap().simulated;
-    let mut forward = Forward::new(&prepared);
+    let forward = Forward::new(&prepared);
     let ours = forward.maps(&model, &objective.fit_frames).unwrap();
     let cells = prepared.measured.rows * prepared.measured.cols;
     let peak = pipeline.frames_pa.iter().copied().fold(0.0, f64::max);
@@ -47,5 +47,5 @@ fn fit_frames_equal_the_pipeline_simulation() {
     // The sensor-only change reuses the contact simulation.
     model.effects.sensor_blur = Some(SensorBlur { sigma_cells: 1.1 });
     forward.maps(&model, &objective.fit_frames).unwrap();
-    assert_eq!(forward.simulations, 1);
+    assert_eq!(forward.simulations(), 1);
 }

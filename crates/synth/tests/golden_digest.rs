@@ -52,7 +52,7 @@ both_targets_test!(
         let frames = t.pressure[0].frames_pa.iter().flat_map(|v| v.to_le_bytes());
         assert_eq!(
             fnv1a(frames),
-            0x174f_a824_5afe_c836,
+            0x0210_0389_9fab_d7a6,
             "pressure frames digest"
         );
         let plate: f64 = t.force_plates[0].force_n.iter().map(|f| f[2]).sum();
@@ -66,11 +66,11 @@ both_targets_test!(
             .sum();
         // Last-bit differences of the platform libm, summed over a few hundred values: 1e-12.
         assert!(
-            (plate - 1.532_603_367_087_234_8e4).abs() < 1e-12 * plate,
+            (plate - 1.532_603_447_248_028_2e4).abs() < 1e-12 * plate,
             "{plate:.17e}"
         );
         assert!(
-            (markers - 3.313_066_504_861_051e1).abs() < 1e-12 * markers,
+            (markers - 3.313_059_851_128_432e1).abs() < 1e-12 * markers,
             "{markers:.17e}"
         );
     }
@@ -82,6 +82,8 @@ fn bundle_bytes_are_golden_natively() {
     let bytes = stancelab_trial::write_bundle(&trial()).unwrap();
     let digest = fnv1a(bytes);
     // Regenerated when the load-driven solver began recomputing the previous frame's heights
-    // (same values to the last bits; the f32 frames above did not change).
-    assert_eq!(digest, 0x29a2_735d_2531_880f, "bundle digest {digest:#x}");
+    // (same values to the last bits; the f32 frames above did not change), and again when it
+    // gained the least-squares fallback for unreachable centres of pressure (push-off frames
+    // change; the frames digest above too).
+    assert_eq!(digest, 0x857e_b8ed_7fe9_61d4, "bundle digest {digest:#x}");
 }

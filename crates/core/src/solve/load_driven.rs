@@ -218,6 +218,14 @@ const MAX_ANGLE_STEP_RAD: f64 = 0.1;
 /// Largest height change per iteration, m.
 const MAX_HEIGHT_STEP_M: f64 = 0.01;
 
+/// The factor (>= 1) that brings a (height, pitch, roll) step within the step limits.
+fn step_scale(step: &[f64; 3]) -> f64 {
+    (step[0].abs() / MAX_HEIGHT_STEP_M)
+        .max(step[1].abs() / MAX_ANGLE_STEP_RAD)
+        .max(step[2].abs() / MAX_ANGLE_STEP_RAD)
+        .max(1.0)
+}
+
 /// Simulates a stance driven by measured loads (load-driven mode).
 ///
 /// Per frame, the foot starts at the frame's measured pose with the previous frame's height and
@@ -465,7 +473,128 @@ fn solve_frame(
     newton(
         g, model, &mut t, &mut e, previous, inv_dt, load_n, cop, options, full_tilt, 0.0,
     );
+    if full_tilt && !converged(&e, load_n, options) {
+        least_squares_cop(
+            g, model, &mut t, &mut e, previous, inv_dt, load_n, cop, options,
+        );
+    }
     t
+}
+
+/// Both tolerances of [`LoadDrivenOptions`] met.
+fn converged(e: &Evaluation, load_n: f64, options: &LoadDrivenOptions) -> bool {
+    let force_scale = load_n.max(options.low_load_n);
+    (e.force_n - load_n).abs() <= options.force_tolerance * force_scale
+        && e.force_n > 0.0
+        && (e.moment / e.force_n).abs().max_element() <= options.cop_tolerance_m
+}
+
+/// Fallback for a frame whose centre of pressure the foot cannot reach from its measured pose
+/// (Newton stalls): the vertical force is matched exactly at every trial tilt (height alone,
+/// where the force is monotone) and the centre-of-pressure error `|M / F|` is minimised over
+/// pitch and roll by Levenberg-Marquardt on the reduced system, with the height eliminated by
+/// implicit differentiation (`dh/dq = -(dF/dq) / (dF/dh)`). It stops at a stationary point
+/// rather than at an iteration count, so the solved pose is a smooth function of the model's
+/// parameters: a calibration's finite differences see the model, not where a search gave up.
+#[allow(clippy::too_many_arguments)]
+fn least_squares_cop(
+    g: &FrameGeometry,
+    model: &ContactModel,
+    t: &mut Tilt,
+    e: &mut Evaluation,
+    previous: Option<&Previous>,
+    inv_dt: f64,
+    load_n: f64,
+    cop: DVec2,
+    options: &LoadDrivenOptions,
+) {
+    let match_force = |t: &mut Tilt, e: &mut Evaluation| {
+        newton(
+            g, model, t, e, previous, inv_dt, load_n, cop, options, false, 0.0,
+        );
+    };
+    match_force(t, e);
+    if e.force_n <= 0.0 {
+        return;
+    }
+    // Reduced residual: the centre-of-pressure offset M / F, m, and its Jacobian over
+    // (pitch, roll) with the height following the force constraint.
+    let reduced = |e: &Evaluation| -> ([f64; 2], [[f64; 2]; 2], [f64; 2]) {
+        let j = e.jacobian;
+        let dfdh = j[0][0].min(-1e-9);
+        let dh = [-j[0][1] / dfdh, -j[0][2] / dfdh];
+        let r = [e.moment.x / e.force_n, e.moment.y / e.force_n];
+        let mut jr = [[0.0; 2]; 2];
+        for (row, jrow) in jr.iter_mut().enumerate() {
+            for (q, v) in jrow.iter_mut().enumerate() {
+                *v = (j[row + 1][q + 1] + j[row + 1][0] * dh[q]) / e.force_n;
+            }
+        }
+        (r, jr, dh)
+    };
+    let merit = |r: &[f64; 2]| r[0] * r[0] + r[1] * r[1];
+    let mut lambda = 1e-3;
+    for _ in 0..4 * options.max_iterations {
+        let (r, jr, dh) = reduced(e);
+        let current = merit(&r);
+        if r[0].abs().max(r[1].abs()) <= options.cop_tolerance_m {
+            return;
+        }
+        // J^T J, J^T r.
+        let mut a = [[0.0; 2]; 2];
+        let mut b = [0.0; 2];
+        for p in 0..2 {
+            for q in 0..2 {
+                a[p][q] = jr[0][p] * jr[0][q] + jr[1][p] * jr[1][q];
+            }
+            b[p] = -(jr[0][p] * r[0] + jr[1][p] * r[1]);
+        }
+        let gradient = b[0].abs().max(b[1].abs());
+        if gradient <= 1e-12 * current.sqrt().max(1e-12) {
+            return;
+        }
+        let mut accepted = false;
+        while lambda < 1e12 {
+            let m = [
+                [a[0][0] * (1.0 + lambda) + 1e-300, a[0][1]],
+                [a[1][0], a[1][1] * (1.0 + lambda) + 1e-300],
+            ];
+            let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+            if det.abs() > 0.0 && det.is_finite() {
+                let dp = (b[0] * m[1][1] - m[0][1] * b[1]) / det;
+                let dr = (m[0][0] * b[1] - m[1][0] * b[0]) / det;
+                let dz = dh[0] * dp + dh[1] * dr;
+                let scale = step_scale(&[dz, dp, dr]);
+                let mut candidate = Tilt {
+                    height_m: t.height_m + dz / scale,
+                    pitch_rad: t.pitch_rad + dp / scale,
+                    roll_rad: t.roll_rad + dr / scale,
+                };
+                let mut ec = g.evaluate(model, &candidate, previous, inv_dt, cop);
+                if ec.force_n > 0.0 {
+                    match_force(&mut candidate, &mut ec);
+                }
+                if ec.force_n > 0.0 {
+                    let (rc, _, _) = reduced(&ec);
+                    if merit(&rc) < current {
+                        let relative = (current - merit(&rc)) / current;
+                        *t = candidate;
+                        *e = ec;
+                        lambda = (lambda / 3.0).max(1e-9);
+                        accepted = true;
+                        if relative < 1e-12 {
+                            return;
+                        }
+                        break;
+                    }
+                }
+            }
+            lambda *= 4.0;
+        }
+        if !accepted {
+            return;
+        }
+    }
 }
 
 /// Damped Newton iterations on (height) or (height, pitch, roll) with backtracking on the
@@ -501,7 +630,6 @@ fn newton(
             rf * rf
         }
     };
-    let clamp = |v: f64, m: f64| v.clamp(-m, m);
     for _ in 0..options.max_iterations {
         let r_force = e.force_n - load_n;
         let force_ok = r_force.abs() <= force_tolerance * force_scale;
@@ -535,13 +663,14 @@ fn newton(
         let current = merit(e);
         let mut accepted = false;
         'search: for candidate_step in [step, height_step] {
-            let mut fraction = 1.0;
+            // Scale the whole step (not each component) into the step limits: it keeps
+            // Newton's direction, which is a descent direction of the merit.
+            let mut fraction = 1.0 / step_scale(&candidate_step);
             for _ in 0..16 {
                 let candidate = Tilt {
-                    height_m: t.height_m + clamp(fraction * candidate_step[0], MAX_HEIGHT_STEP_M),
-                    pitch_rad: t.pitch_rad
-                        + clamp(fraction * candidate_step[1], MAX_ANGLE_STEP_RAD),
-                    roll_rad: t.roll_rad + clamp(fraction * candidate_step[2], MAX_ANGLE_STEP_RAD),
+                    height_m: t.height_m + fraction * candidate_step[0],
+                    pitch_rad: t.pitch_rad + fraction * candidate_step[1],
+                    roll_rad: t.roll_rad + fraction * candidate_step[2],
                 };
                 let ec = g.evaluate(model, &candidate, previous, inv_dt, cop);
                 if ec.force_n > 0.0 && merit(&ec) < current {

@@ -253,8 +253,10 @@ pub fn run(case: &Case, options: &DiagnoseOptions) -> Result<Outcome, String> {
     let diagnosis = diagnose(&prepared, &ModelConfig::default(), options)
         .map_err(|e| format!("diagnose: {e}"))?;
     let seconds = started.elapsed().as_secs_f64();
-    let objective = Objective::new(&prepared).map_err(|e| e.to_string())?;
-    let mut forward = Forward::new(&prepared);
+    let objective = Objective::new(&prepared)
+        .map_err(|e| e.to_string())?
+        .with_noise(diagnosis.base.noise_sd_kpa * 1e3);
+    let forward = Forward::new(&prepared);
     let maps = forward
         .maps(&truth_model, &objective.held_frames)
         .map_err(|e| e.to_string())?;
