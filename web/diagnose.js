@@ -180,11 +180,18 @@ export function mountDiagnosePanel(container, { getTrialBytes, onModel }) {
         table.append(row);
       }
       box.append(table);
+      if (step.evidence.refits && step.evidence.refits.length > 0) {
+        const refits = step.evidence.refits
+          .map((/** @type {{ effect: string, rmse_held_out_kpa: number }} */ r) => `${r.effect} ${fmt(r.rmse_held_out_kpa)} kPa`)
+          .join(', ');
+        box.append(el('p', {}, `Refitted in full (lowest named): ${refits}`));
+      }
       const sig = step.evidence.signatures;
       box.append(el('p', {}, `Evidence: ${step.evidence.clusters.significant.length} significant clusters ` +
         `(noise ${fmt(step.evidence.clusters.sigma_kpa)} kPa); rate r = ${fmt(sig.rate_correlation, 2)}, ` +
         `gradient r = ${fmt(sig.anterior_gradient_correlation, 2)}/${fmt(sig.medial_gradient_correlation, 2)}, ` +
-        `laplacian r = ${fmt(sig.laplacian_correlation, 2)}, plateau ${fmt(100 * sig.plateau_fraction, 2)} %`));
+        `laplacian r = ${fmt(sig.laplacian_correlation, 2)}, plateau ${fmt(100 * sig.plateau_fraction, 2)} %, ` +
+        `${sig.ceiling_readings} readings at the maximum`));
       results.append(box);
     }
     // Residual maps before / after with a frame slider.

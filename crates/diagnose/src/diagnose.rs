@@ -1,14 +1,18 @@
 //! The discrepancy workflow (issue 5): calibrate, locate significant disagreement, try every
 //! missing effect, keep the best if it beats the penalty, repeat.
 //!
-//! Scoring: each candidate is the current model plus one effect, every parameter refitted on
-//! the fitted frames ([`crate::Objective`]); its score is the relative drop of the pressure RMSE
-//! on the held-out frames (cross-validation across frame blocks). A candidate is accepted when
-//! (a) the current residual field has a significant cluster ([`crate::cluster`]) and its RMSE
-//! is above [`DiagnoseOptions::floor_factor`] times the noise floor, and (b) its
-//! held-out RMSE falls by at least [`DiagnoseOptions::min_relative_gain`]. The Gaussian BIC on
-//! the fitted frames is reported too, but not used: neighbouring cells are correlated, so its
-//! `n` overstates the evidence.
+//! Scoring: each candidate is screened as the current model plus one effect (the stiffness and
+//! the effect's parameters refitted for [`DiagnoseOptions::screen_iterations`] on the fitted
+//! frames, [`crate::Objective`]); its score is the relative drop of the pressure RMSE on the
+//! held-out frames (cross-validation across frame blocks). The best
+//! [`DiagnoseOptions::finalists`] are refitted in full and the lowest held-out RMSE is named
+//! when (a) the current residual field has a significant cluster ([`crate::cluster`]) and its
+//! RMSE is above [`DiagnoseOptions::floor_factor`] times the noise floor, and (b) its held-out
+//! RMSE falls by at least [`DiagnoseOptions::min_relative_gain`]. A ceiling in the data
+//! (readings tied at their maximum, [`crate::signatures`]) is evidence of its own: it opens the
+//! test for `sensor-saturation` alone, which is then named on a held-out gain of 1 %. The
+//! Gaussian BIC on the fitted frames is reported too, but not used: neighbouring cells are
+//! correlated, so its `n` overstates the evidence.
 
 use serde::Serialize;
 use stancelab_pipeline::{ModelConfig, PreparedTrial};
@@ -22,7 +26,7 @@ use crate::forward::Forward;
 use crate::lm::LmOptions;
 use crate::objective::Objective;
 use crate::params::{Effect, Param};
-use crate::signatures::{signatures, Signatures};
+use crate::signatures::{signatures, Signatures, CEILING_EVIDENT_READINGS};
 
 /// Settings of [`diagnose`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -39,8 +43,10 @@ pub struct DiagnoseOptions {
     /// Most effects added.
     pub max_steps: usize,
     /// Optimiser iterations when screening a candidate (its own parameters only); the best
-    /// is then refitted with every parameter.
+    /// [`DiagnoseOptions::finalists`] are then refitted with every parameter.
     pub screen_iterations: usize,
+    /// Screened candidates (over the gain threshold) refitted in full before one is named.
+    pub finalists: usize,
 }
 
 impl Default for DiagnoseOptions {
@@ -52,6 +58,7 @@ impl Default for DiagnoseOptions {
             floor_factor: 1.25,
             max_steps: 3,
             screen_iterations: 3,
+            finalists: 2,
         }
     }
 }
@@ -83,8 +90,21 @@ pub struct Evidence {
     pub noise_floor_kpa: f64,
     /// Residual signatures before the step.
     pub signatures: Signatures,
-    /// Every candidate, best first.
+    /// Every candidate, best first (by the screening's held-out gain).
     pub candidates: Vec<Candidate>,
+    /// The finalists refitted in full, in screening order; the lowest held-out error is named.
+    pub refits: Vec<Refit>,
+}
+
+/// A finalist's full refit (every parameter of the model plus the effect).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Refit {
+    /// The effect.
+    pub effect: Effect,
+    /// Held-out RMSE after the refit, kPa.
+    pub rmse_held_out_kpa: f64,
+    /// Fitted-frame RMSE after the refit, kPa.
+    pub rmse_fit_kpa: f64,
 }
 
 /// One named effect.
@@ -166,8 +186,12 @@ fn evidence(
     // residual is not zero (elsewhere both maps read 0).
     let nonzero = values.iter().filter(|v| **v != 0.0).count() as f64 / values.len().max(1) as f64;
     let noise_floor_kpa = clusters.sigma_kpa * nonzero.sqrt();
-    let significant = !clusters.significant.is_empty()
+    let misfit = !clusters.significant.is_empty()
         && current.rmse_held_out_kpa > options.floor_factor * noise_floor_kpa;
+    // A ceiling in the data is evidence of its own: readings tied at the maximum (see
+    // `signatures`), whatever the size of the misfit it leaves.
+    let ceiling = clipping_evident(&sig, current);
+    let significant = misfit || ceiling;
     let n_fit = objective.fit_frames.len() * objective.cells.len();
     let bic_before = bic(current, n_fit);
     let mut candidates = Vec::new();
@@ -176,6 +200,7 @@ fn evidence(
         let todo: Vec<Effect> = Effect::ALL
             .into_iter()
             .filter(|e| !current.effects.contains(e))
+            .filter(|e| misfit || *e == Effect::SensorSaturation)
             .collect();
         let screen_one = |effect: Effect| -> Result<Calibration, DiagnoseError> {
             let mut effects = current.effects.clone();
@@ -235,15 +260,45 @@ fn evidence(
             noise_floor_kpa,
             signatures: sig,
             candidates,
+            refits: Vec::new(),
         },
         significant,
         best,
     ))
 }
 
-/// Screens every effect of `todo` with `screen`: all at once on native targets (rayon), one
-/// after the other in wasm, calling `progress(done, effect)` before each (natively once, for
-/// the first). Results are in `todo`'s order either way.
+/// Smallest held-out gain that names `sensor-saturation` when the data show a ceiling.
+const CEILING_MIN_GAIN: f64 = 0.01;
+
+/// The measured readings tie at their maximum ([`CEILING_EVIDENT_READINGS`]) and the model
+/// has no ceiling yet.
+fn clipping_evident(sig: &Signatures, current: &Calibration) -> bool {
+    sig.ceiling_readings >= CEILING_EVIDENT_READINGS
+        && !current.effects.contains(&Effect::SensorSaturation)
+}
+
+/// `f` of every item, in order: in parallel on native targets (rayon), one after the other in
+/// wasm (same results).
+fn par_map<T, R, F>(items: &[T], f: F) -> Result<Vec<R>, DiagnoseError>
+where
+    T: Sync,
+    R: Send,
+    F: Fn(&T) -> Result<R, DiagnoseError> + Sync,
+{
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        use rayon::prelude::*;
+        items.par_iter().map(&f).collect()
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        items.iter().map(f).collect()
+    }
+}
+
+/// Screens every effect of `todo` with `screen`: all at once on native targets, one after the
+/// other in wasm, calling `progress(done, effect)` before each (natively once, for the first).
+/// Results are in `todo`'s order either way.
 fn screen_all<F>(
     todo: &[Effect],
     screen: F,
@@ -254,11 +309,10 @@ where
 {
     #[cfg(not(target_arch = "wasm32"))]
     {
-        use rayon::prelude::*;
         if let Some(first) = todo.first() {
             progress(0, *first);
         }
-        todo.par_iter().map(|e| screen(*e)).collect()
+        par_map(todo, |e| screen(*e))
     }
     #[cfg(target_arch = "wasm32")]
     {
@@ -363,13 +417,76 @@ pub fn diagnose_with_progress(
     loop {
         let (ev, significant, best_fit) =
             evidence(&forward, &objective, &current, options, progress)?;
-        let best = ev.candidates.first().cloned();
-        let accept = significant
-            && steps.len() < options.max_steps
-            && best
-                .as_ref()
-                .is_some_and(|b| b.relative_gain >= options.min_relative_gain);
-        let Some(best) = best.filter(|_| accept) else {
+        // The best few screened candidates are refitted in full (every parameter, from the
+        // screened values) and the one with the lowest held-out error is named: a few
+        // screening iterations can leave a many-parameter effect short of its optimum.
+        let ceiling = clipping_evident(&ev.signatures, &current);
+        let min_gain = |e: Effect| {
+            if ceiling && e == Effect::SensorSaturation {
+                CEILING_MIN_GAIN
+            } else {
+                options.min_relative_gain
+            }
+        };
+        let finalists: Vec<Candidate> = if significant && steps.len() < options.max_steps {
+            let mut f: Vec<Candidate> = ev
+                .candidates
+                .iter()
+                .filter(|c| c.relative_gain >= min_gain(c.effect))
+                .take(options.finalists.max(1))
+                .cloned()
+                .collect();
+            // An evident ceiling always puts the saturation among the finalists.
+            if let Some(c) = ev.candidates.iter().find(|c| {
+                ceiling
+                    && c.effect == Effect::SensorSaturation
+                    && c.relative_gain >= CEILING_MIN_GAIN
+            }) {
+                if !f.iter().any(|x| x.effect == c.effect) {
+                    f.push(c.clone());
+                }
+            }
+            f
+        } else {
+            Vec::new()
+        };
+        let _ = best_fit;
+        let refits = par_map(&finalists, |best| {
+            let mut effects = current.effects.clone();
+            effects.push(best.effect);
+            let starts = starts_for(
+                &best_model(&current.model, best),
+                &effects,
+                objective.max_measured_pa,
+            );
+            fit(
+                &forward,
+                &objective,
+                &current.model,
+                &effects,
+                &starts,
+                &options.calibrate.lm,
+            )
+        })?;
+        let mut ev = ev;
+        ev.refits = finalists
+            .iter()
+            .zip(&refits)
+            .map(|(c, r)| Refit {
+                effect: c.effect,
+                rmse_held_out_kpa: r.rmse_held_out_kpa,
+                rmse_fit_kpa: r.rmse_fit_kpa,
+            })
+            .collect();
+        let chosen = finalists
+            .iter()
+            .zip(refits)
+            .min_by(|a, b| a.1.rmse_held_out_kpa.total_cmp(&b.1.rmse_held_out_kpa))
+            .filter(|(c, r)| {
+                1.0 - r.rmse_held_out_kpa / current.rmse_held_out_kpa.max(1e-12)
+                    >= min_gain(c.effect)
+            });
+        let Some((best, next)) = chosen else {
             return Ok(Diagnosis {
                 error_unit: "pressure RMSE on held-out frames, kPa (support cells: loaded in any measured stance frame, dilated by 2)",
                 no_missing_effect: steps.is_empty(),
@@ -381,22 +498,7 @@ pub fn diagnose_with_progress(
                 simulations: forward.simulations(),
             });
         };
-        let _ = best_fit;
-        let mut effects = current.effects.clone();
-        effects.push(best.effect);
-        let starts = starts_for(
-            &best_model(&current.model, &best),
-            &effects,
-            objective.max_measured_pa,
-        );
-        let next = fit(
-            &forward,
-            &objective,
-            &current.model,
-            &effects,
-            &starts,
-            &options.calibrate.lm,
-        )?;
+        let best = best.clone();
         steps.push(Step {
             effect: best.effect,
             parameters: next.parameters.clone(),

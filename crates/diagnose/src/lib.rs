@@ -24,7 +24,7 @@ pub mod signatures;
 pub use calibrate::{calibrate, CalibrateOptions, Calibration, Estimate};
 pub use diagnose::{
     diagnose, diagnose_with_progress, Candidate, DiagnoseOptions, Diagnosis, Evidence, Progress,
-    Step,
+    Refit, Step,
 };
 pub use error::DiagnoseError;
 pub use forward::Forward;

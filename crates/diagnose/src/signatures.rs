@@ -13,11 +13,16 @@
 //! - `pressure_correlation` (nonlinear-stiffness): a stiffening law concentrates load where the
 //!   pressure is high: `r` follows `p_sim`.
 //! - `plateau_fraction` (sensor-saturation): share of the readings above half the measured
-//!   maximum that lie within 0.5 % of it (a ceiling makes a plateau).
+//!   maximum that lie within 0.5 % of it (a ceiling makes a plateau), and `ceiling_readings`,
+//!   the readings exactly equal to the maximum: noisy readings of a continuous pressure do not
+//!   tie, a ceiling clips many to one value whatever the noise ([`CEILING_EVIDENT_READINGS`]).
 //! - `subarea_mean_kpa` (regional-stiffness, thickness-stiffness, toe-flexion): mean residual in
 //!   the hind-, mid- and forefoot.
 
 use serde::Serialize;
+
+/// Readings tied at the maximum from which a clipping ceiling counts as evident.
+pub const CEILING_EVIDENT_READINGS: usize = 5;
 use stancelab_compare::{FootFrame, MapSeries, RegionMasks, Subarea};
 
 /// The signatures of one residual field.
@@ -35,6 +40,8 @@ pub struct Signatures {
     pub pressure_correlation: f64,
     /// Readings on the ceiling plateau.
     pub plateau_fraction: f64,
+    /// Readings exactly equal to the largest one.
+    pub ceiling_readings: usize,
     /// Mean residual per subarea (hindfoot, midfoot, forefoot), kPa.
     pub subarea_mean_kpa: [f64; 3],
 }
@@ -127,6 +134,7 @@ pub fn signatures(
         .collect();
     let plateau =
         high.iter().filter(|&&v| v >= 0.995 * max).count() as f64 / high.len().max(1) as f64;
+    let ceiling_readings = high.iter().filter(|&&v| v == max).count();
     Signatures {
         rate_correlation: pearson(&r, &rate),
         anterior_gradient_correlation: pearson(&r, &ga),
@@ -134,6 +142,7 @@ pub fn signatures(
         laplacian_correlation: pearson(&r, &lap),
         pressure_correlation: pearson(&r, &p),
         plateau_fraction: plateau,
+        ceiling_readings,
         subarea_mean_kpa: sub.map(|(s, c)| if c > 0.0 { 1e-3 * s / c } else { 0.0 }),
     }
 }
