@@ -38,6 +38,8 @@ pub struct Bvh {
     nodes: Vec<Node>,
     order: Vec<u32>,
     corners: Vec<[DVec3; 3]>,
+    /// Per triangle: corner 0 and the edges to corners 1 and 2 (the walk's barycentric test).
+    edges: Vec<[DVec3; 3]>,
     /// Triangle across each edge (v0v1, v1v2, v2v0), `u32::MAX` on the boundary.
     neighbours: Vec<[u32; 3]>,
 }
@@ -53,9 +55,14 @@ impl Bvh {
         if !corners.is_empty() {
             build_node(&mut nodes, &mut order, 0, &corners, &centroids);
         }
+        let edges = corners
+            .iter()
+            .map(|c| [c[0], c[1] - c[0], c[2] - c[0]])
+            .collect();
         Self {
             nodes,
             order,
+            edges,
             corners,
             neighbours: neighbours(mesh),
         }
@@ -76,14 +83,22 @@ impl Bvh {
     ) -> Option<Hit> {
         let mut tri = *hint;
         for _ in 0..32 {
-            let Some(corners) = self.corners.get(tri as usize) else {
+            let Some(edges) = self.edges.get(tri as usize) else {
                 break;
             };
-            let (t, u, v) = barycentric(corners, origin, direction);
-            if !(t.is_finite() && u.is_finite() && v.is_finite()) {
+            // Barycentric coordinates scaled by |det| (same signs and order, no division until
+            // the crossing is found).
+            let [v0, e1, e2] = *edges;
+            let p = direction.cross(e2);
+            let det = e1.dot(p);
+            let s = origin - v0;
+            let q = s.cross(e1);
+            let sign = det.signum();
+            let (u, v) = (s.dot(p) * sign, direction.dot(q) * sign);
+            if !(det != 0.0 && det.is_finite() && u.is_finite() && v.is_finite()) {
                 break;
             }
-            let w = 1.0 - u - v;
+            let w = det.abs() - u - v;
             let edge = if u < 0.0 && u <= v && u <= w {
                 2
             } else if v < 0.0 && v <= w {
@@ -92,6 +107,7 @@ impl Bvh {
                 1
             } else {
                 // Inside this triangle: the sheet's only crossing.
+                let t = e2.dot(q) / det;
                 *hint = tri;
                 return (t > 0.0 && t <= max_m).then_some(Hit {
                     distance_m: t,
@@ -229,23 +245,9 @@ fn slab_entry(node: &Node, origin: DVec3, inv: DVec3, limit: f64) -> Option<f64>
     (near <= far).then_some(near)
 }
 
-/// Ray parameter and barycentric coordinates `(t, u, v)` of the ray's crossing of the
-/// triangle's plane (`u` weights corner 1, `v` corner 2); NaN for a parallel ray.
-fn barycentric(tri: &[DVec3; 3], origin: DVec3, direction: DVec3) -> (f64, f64, f64) {
-    let e1 = tri[1] - tri[0];
-    let e2 = tri[2] - tri[0];
-    let p = direction.cross(e2);
-    let inv_det = 1.0 / e1.dot(p);
-    let s = origin - tri[0];
-    let q = s.cross(e1);
-    (
-        e2.dot(q) * inv_det,
-        s.dot(p) * inv_det,
-        direction.dot(q) * inv_det,
-    )
-}
-
-/// Edge neighbours of each triangle (manifold meshes; the first match wins otherwise).
+/// Edge neighbours of each triangle. Only edges shared by exactly two triangles link: at a
+/// non-manifold edge of a triangle soup (OpenSim's tibia) the walk stops and the hierarchy
+/// answers, so the nearest hit is never skipped.
 fn neighbours(mesh: &TriMesh) -> Vec<[u32; 3]> {
     let mut edges = std::collections::HashMap::with_capacity(3 * mesh.len());
     for (t, tri) in mesh.triangles.iter().enumerate() {
@@ -259,7 +261,7 @@ fn neighbours(mesh: &TriMesh) -> Vec<[u32; 3]> {
     }
     let mut out = vec![[u32::MAX; 3]; mesh.len()];
     for list in edges.values() {
-        if let [(t0, e0), (t1, e1), ..] = list[..] {
+        if let [(t0, e0), (t1, e1)] = list[..] {
             out[t0 as usize][e0] = t1;
             out[t1 as usize][e1] = t0;
         }

@@ -65,7 +65,17 @@ pub fn solve(
     // Residual tolerance: 1e-9 of the load (N), far below any printed digit.
     let tolerance_n = 1e-9 * scale;
     let mut du = DVec3::ZERO;
-    let (mut energy, mut gradient, mut hessian) = evaluate(problem, du, true);
+    // The nominal springs packed once (same order, so every sum below adds the same terms in
+    // the same order as a pass over all springs skipping k = 0).
+    let springs: Vec<Spring> = problem
+        .normals
+        .iter()
+        .zip(problem.stiffness_n_per_m)
+        .zip(problem.previous_force_n)
+        .filter(|((_, &k), _)| k > 0.0)
+        .map(|((&n, &k), &s0)| Spring { n, k, s0 })
+        .collect();
+    let (mut energy, mut gradient, mut hessian) = evaluate(problem, &springs, du);
     for iteration in 0..MAX_ITERATIONS {
         if gradient.length() <= tolerance_n {
             return finish(problem, du, iteration, gradient.length(), forces_n);
@@ -76,9 +86,10 @@ pub fn solve(
         let mut accepted = false;
         for _ in 0..60 {
             let trial = du + step * alpha;
-            let (e, _, _) = evaluate(problem, trial, false);
+            let (e, g, h) = evaluate(problem, &springs, trial);
             if e <= energy + 1e-4 * alpha * slope || (e - energy).abs() <= 1e-15 * energy.abs() {
                 du = trial;
+                (energy, gradient, hessian) = (e, g, h);
                 accepted = true;
                 break;
             }
@@ -87,7 +98,6 @@ pub fn solve(
         if !accepted || du.length() > RUNAWAY_M || !du.is_finite() {
             return Err(runaway_or_stall(problem, du, iteration, gradient.length()));
         }
-        (energy, gradient, hessian) = evaluate(problem, du, true);
     }
     Err(runaway_or_stall(
         problem,
@@ -168,31 +178,38 @@ fn spring_iter<'a>(
         .map(move |(i, ((n, &k), &s0))| (i, s0 + k * n.dot(du), k))
 }
 
-/// Potential, gradient and (optionally) generalised Hessian at `du`. Springs exactly at zero
-/// force count in the Hessian, so the first step from rest engages the whole nominal bed.
+/// A nominal spring: unit normal, stiffness (N/m) and push-back force (N).
+struct Spring {
+    n: DVec3,
+    k: f64,
+    s0: f64,
+}
+
+/// Potential, gradient and generalised Hessian at `du` over the nominal `springs`. Springs
+/// exactly at zero force count in the Hessian, so the first step from rest engages the whole
+/// nominal bed. (The line search computes the Hessian too: it is kept when the step is taken,
+/// which saves the pass a separate evaluation would cost.)
 fn evaluate(
     problem: &EquilibriumProblem<'_>,
+    springs: &[Spring],
     du: DVec3,
-    with_hessian: bool,
 ) -> (f64, DVec3, DMat3) {
     let mut energy = 0.0;
     let mut gradient = DVec3::ZERO;
     let mut h = [0.0f64; 6];
-    for (i, s, k) in spring_iter(problem, du) {
+    for &Spring { n, k, s0 } in springs {
+        let s = s0 + k * n.dot(du);
         if s < 0.0 {
             continue;
         }
-        let n = problem.normals[i];
         energy += 0.5 * s * s / k;
         gradient += n * s;
-        if with_hessian {
-            h[0] += k * n.x * n.x;
-            h[1] += k * n.x * n.y;
-            h[2] += k * n.x * n.z;
-            h[3] += k * n.y * n.y;
-            h[4] += k * n.y * n.z;
-            h[5] += k * n.z * n.z;
-        }
+        h[0] += k * n.x * n.x;
+        h[1] += k * n.x * n.y;
+        h[2] += k * n.x * n.z;
+        h[3] += k * n.y * n.y;
+        h[4] += k * n.y * n.z;
+        h[5] += k * n.z * n.z;
     }
     let q = problem.ligament_offset_m + du;
     let kq = problem.ligament_stiffness * q;

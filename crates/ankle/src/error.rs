@@ -71,6 +71,14 @@ pub enum AnkleError {
         /// Remaining force residual, N.
         residual_n: f64,
     },
+    /// Imported bone surfaces do not face each other, so no articular region can be cut.
+    #[error("{which}: {reason}")]
+    NotFacing {
+        /// "talus" or "tibia".
+        which: &'static str,
+        /// What was found and how to fix it.
+        reason: String,
+    },
     /// A stance curve file could not be read.
     #[error("{file}, line {line}: {reason}")]
     Curve {

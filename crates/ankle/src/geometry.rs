@@ -138,6 +138,51 @@ pub struct AnkleGeometry {
     pub ligaments: Vec<Ligament>,
 }
 
+impl AnkleGeometry {
+    /// Real bones: the articular regions of a whole talus and tibia (OpenSim body frames,
+    /// metres), placed by the ankle joint and refined; see [`crate::bones`].
+    ///
+    /// # Errors
+    /// See [`crate::bones::from_meshes`].
+    pub fn from_meshes(
+        talus: &TriMesh,
+        tibia: &TriMesh,
+        import: &crate::bones::BoneImport,
+    ) -> Result<(Self, crate::bones::BoneReport), AnkleError> {
+        crate::bones::from_meshes(talus, tibia, import)
+    }
+
+    /// [`AnkleGeometry::from_meshes`] from file bytes (STL, OBJ, VTP, VTK; `name` picks the
+    /// format and names errors), read in metres; the tibia may be a non-manifold soup.
+    ///
+    /// # Errors
+    /// [`AnkleError::BadMesh`] naming the file that cannot be read, else as
+    /// [`crate::bones::from_meshes`].
+    pub fn from_mesh_bytes(
+        talus: (&[u8], &str),
+        tibia: (&[u8], &str),
+        import: &crate::bones::BoneImport,
+    ) -> Result<(Self, crate::bones::BoneReport), AnkleError> {
+        let read = |(bytes, name): (&[u8], &str), which: &'static str, soup: bool| {
+            let options = stancelab_meshio::ReadOptions {
+                name: Some(name),
+                units: stancelab_meshio::Units::Metres,
+                drop_degenerate: false,
+                allow_non_manifold: soup,
+            };
+            stancelab_meshio::read_mesh_with(bytes, &options)
+                .map(|m| m.mesh)
+                .map_err(|e| AnkleError::BadMesh {
+                    which,
+                    reason: e.to_string(),
+                })
+        };
+        let talus = read(talus, "talus", false)?;
+        let tibia = read(tibia, "tibia", true)?;
+        Self::from_meshes(&talus, &tibia, import)
+    }
+}
+
 impl ParametricAnkle {
     /// The cartilage gap at plafond arc length `s_m` and width `y_m`, m.
     #[must_use]

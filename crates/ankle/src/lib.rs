@@ -5,6 +5,7 @@
 //! Pure Rust, no I/O: callers pass bytes in. SI units inside (m, N, Pa, rad). Frames: the ankle
 //! frame of [`geometry`] (x anterior, y medial, z superior, ankle axis +y).
 
+pub mod bones;
 pub mod bvh;
 pub mod curve;
 pub mod cylinder_fit;
@@ -13,11 +14,13 @@ pub mod error;
 pub mod geometry;
 pub mod ligaments;
 pub mod material;
+mod remesh;
 pub mod sensitivity;
 pub mod simulate;
 pub mod springs;
 pub mod sto;
 
+pub use bones::{AxisSource, BoneImport, BoneReport, JointFrames};
 pub use curve::{default_stance, parse_curve_csv, StancePoint};
 pub use cylinder_fit::{fit_cylinder, CylinderFit};
 pub use error::AnkleError;

@@ -47,10 +47,13 @@ pub struct SensitivitySurface {
     /// d(peak)/d(modulus), Pa/Pa, same layout.
     pub gradient_modulus_pa_per_pa: Vec<f64>,
     /// Change of the peak from the lowest to the highest threshold at the modulus column nearest
-    /// the nominal one, relative to the nominal-threshold value, %.
+    /// the nominal one, relative to the lowest-threshold value, %: seed 002 (Results) "keeping
+    /// Young's modulus fix to 255 MPa and increasing the threshold from 2.5 to 4.5 mm, one
+    /// obtains a variation of 30%", a change from the start of the range.
     pub threshold_change_percent: f64,
     /// Change of the peak from the lowest to the highest modulus at the threshold row nearest
-    /// the nominal one, relative to the nominal value, %.
+    /// the nominal one, relative to the lowest-modulus value, %: seed 002 "an increase ... from
+    /// 200 to 350 MPa causes the maximum peak contact pressure to decrease by 3%".
     pub modulus_change_percent: f64,
 }
 
@@ -70,6 +73,8 @@ pub struct SensitivityRun {
     thresholds_m: Vec<f64>,
     moduli_pa: Vec<f64>,
     peak: Vec<f64>,
+    /// Ray-walk hints per time point, carried along the current threshold row.
+    row_hints: Vec<Vec<u32>>,
 }
 
 impl SensitivityRun {
@@ -90,6 +95,7 @@ impl SensitivityRun {
             thresholds_m: samples(grid.threshold_m, grid.threshold_steps),
             moduli_pa: samples(grid.ligament_modulus_pa, grid.modulus_steps),
             peak: Vec::with_capacity(nodes),
+            row_hints: Vec::new(),
         })
     }
 
@@ -117,16 +123,52 @@ impl SensitivityRun {
             return Ok(false);
         }
         let nm = self.moduli_pa.len();
-        let config = AnkleConfig {
-            model: ContactModel::Edem,
-            threshold_m: self.thresholds_m[done / nm],
-            ligament_modulus_pa: self.moduli_pa[done % nm],
-            ..*base
-        };
-        let solution = model.simulate(stance, &config)?;
-        self.peak
-            .push(solution.peak_point().map_or(0.0, |p| p.peak_pressure_pa));
+        if done % nm == 0 {
+            self.row_hints.clear();
+        }
+        let config = self.node(done, base);
+        self.peak.push(model.peak_pressure_with_hints(
+            stance,
+            &config,
+            Some(&mut self.row_hints),
+        )?);
         Ok(self.peak.len() < total)
+    }
+
+    /// The EDEM settings of node `index` (threshold-major).
+    fn node(&self, index: usize, base: &AnkleConfig) -> AnkleConfig {
+        let nm = self.moduli_pa.len().max(1);
+        AnkleConfig {
+            model: ContactModel::Edem,
+            threshold_m: self
+                .thresholds_m
+                .get(index / nm)
+                .copied()
+                .unwrap_or(base.threshold_m),
+            ligament_modulus_pa: self
+                .moduli_pa
+                .get(index % nm)
+                .copied()
+                .unwrap_or(base.ligament_modulus_pa),
+            ..*base
+        }
+    }
+
+    /// All nodes of threshold row `row`, as [`SensitivityRun::step`] runs them (hints carried
+    /// along the row from fresh ones), so rows run in parallel give the same bits.
+    #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+    fn row(
+        &self,
+        model: &AnkleModel,
+        stance: &[StancePoint],
+        base: &AnkleConfig,
+        row: usize,
+    ) -> Result<Vec<f64>, AnkleError> {
+        let nm = self.moduli_pa.len();
+        let mut hints = Vec::new();
+        (row * nm..(row + 1) * nm)
+            .map(|k| model.peak_pressure_with_hints(stance, &self.node(k, base), Some(&mut hints)))
+            .collect()
     }
 
     /// The surface, gradients and relative changes through the node nearest `base`.
@@ -159,15 +201,41 @@ pub fn sensitivity(
     mut progress: impl FnMut(usize, usize) -> bool,
 ) -> Result<SensitivitySurface, AnkleError> {
     let mut run = SensitivityRun::new(grid)?;
+    let cancelled = |done: usize| AnkleError::InvalidParameter {
+        name: "sensitivity run (cancelled at node)",
+        value: done as f64,
+        expected: "the progress callback to return true to continue",
+    };
+    // Natively, rows run in parallel, one batch of rows per thread at a time; progress is
+    // reported node by node after each batch (cancelling stops before the next batch).
+    #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+    {
+        use rayon::prelude::*;
+        let rows = run.thresholds_m.len();
+        let batch = rayon::current_num_threads().max(1);
+        for first in (0..rows).step_by(batch) {
+            let done: Vec<Result<Vec<f64>, AnkleError>> = (first..(first + batch).min(rows))
+                .into_par_iter()
+                .map(|row| run.row(model, stance, base, row))
+                .collect();
+            for row in done {
+                for value in row? {
+                    run.peak.push(value);
+                    let (done, total) = run.progress();
+                    if !progress(done, total) {
+                        return Err(cancelled(done));
+                    }
+                }
+            }
+        }
+        run.finish(base)
+    }
+    #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
     loop {
         let more = run.step(model, stance, base)?;
         let (done, total) = run.progress();
         if !progress(done, total) {
-            return Err(AnkleError::InvalidParameter {
-                name: "sensitivity run (cancelled at node)",
-                value: done as f64,
-                expected: "the progress callback to return true to continue",
-            });
+            return Err(cancelled(done));
         }
         if !more {
             return run.finish(base);
@@ -217,8 +285,8 @@ fn surface(
         }
     };
     SensitivitySurface {
-        threshold_change_percent: relative(at(0, jm), at(nt - 1, jm), at(it, jm)),
-        modulus_change_percent: relative(at(it, 0), at(it, nm - 1), at(it, jm)),
+        threshold_change_percent: relative(at(0, jm), at(nt - 1, jm), at(0, jm)),
+        modulus_change_percent: relative(at(it, 0), at(it, nm - 1), at(it, 0)),
         thresholds_m,
         moduli_pa,
         peak_pressure_pa: peak,

@@ -165,6 +165,17 @@ impl StanceSolution {
     }
 }
 
+/// One solved time point, as the stance loop hands it on.
+struct SolvedPoint<'a> {
+    stance: &'a StancePoint,
+    load_n: DVec3,
+    forces_n: &'a [f64],
+    displacement_m: DVec3,
+    ligament_reaction_n: DVec3,
+    nominal: usize,
+    iterations: usize,
+}
+
 /// An ankle ready to simulate: geometry plus the prepared springs (ray-casting hierarchy).
 #[derive(Clone, Debug)]
 pub struct AnkleModel {
@@ -194,6 +205,87 @@ impl AnkleModel {
         stance: &[StancePoint],
         config: &AnkleConfig,
     ) -> Result<StanceSolution, AnkleError> {
+        let n = self.bed.len();
+        let mut points = Vec::with_capacity(stance.len());
+        let mut pressures_pa = Vec::with_capacity(stance.len() * n);
+        self.run(stance, config, |point| {
+            points.push(self.summarise(point));
+            pressures_pa.extend(
+                point
+                    .forces_n
+                    .iter()
+                    .zip(&self.bed.areas_m2)
+                    .map(|(f, a)| f / a),
+            );
+        })?;
+        Ok(StanceSolution {
+            model: config.model,
+            points,
+            pressures_pa,
+            triangles: n,
+        })
+    }
+
+    /// The highest triangle pressure over `stance` (Pa, 0 with nothing active): the same
+    /// solve as [`AnkleModel::simulate`] without storing the pressure maps or summaries (the
+    /// sensitivity grid's node value).
+    ///
+    /// # Errors
+    /// As [`AnkleModel::simulate`].
+    pub fn peak_pressure_pa(
+        &self,
+        stance: &[StancePoint],
+        config: &AnkleConfig,
+    ) -> Result<f64, AnkleError> {
+        self.peak_pressure_with_hints(stance, config, None)
+    }
+
+    /// [`AnkleModel::peak_pressure_pa`] with the ray-walk hints kept per time point in
+    /// `hints` (from a neighbouring grid node: its talus was nearly where this one will be, so
+    /// the walks start on the right triangle); filled from the initial hints when its length is
+    /// not the stance's. The hints only pick where a walk starts, not what it finds.
+    pub(crate) fn peak_pressure_with_hints(
+        &self,
+        stance: &[StancePoint],
+        config: &AnkleConfig,
+        hints: Option<&mut Vec<Vec<u32>>>,
+    ) -> Result<f64, AnkleError> {
+        let mut peak = 0.0f64;
+        let hints = hints.map(|h| {
+            if h.len() != stance.len() {
+                *h = vec![self.bed.initial_hints(); stance.len()];
+            }
+            h
+        });
+        self.run_with(stance, config, hints, |point| {
+            for (&f, &a) in point.forces_n.iter().zip(&self.bed.areas_m2) {
+                if f > 0.0 && f / a > peak {
+                    peak = f / a;
+                }
+            }
+        })?;
+        Ok(peak)
+    }
+
+    /// The stance loop shared by [`AnkleModel::simulate`] and [`AnkleModel::peak_pressure_pa`]:
+    /// `record` sees every solved time point.
+    fn run(
+        &self,
+        stance: &[StancePoint],
+        config: &AnkleConfig,
+        record: impl FnMut(&SolvedPoint<'_>),
+    ) -> Result<(), AnkleError> {
+        self.run_with(stance, config, None, record)
+    }
+
+    /// [`AnkleModel::run`] with optional per-point walk hints (else carried point to point).
+    fn run_with(
+        &self,
+        stance: &[StancePoint],
+        config: &AnkleConfig,
+        mut per_point: Option<&mut Vec<Vec<u32>>>,
+        mut record: impl FnMut(&SolvedPoint<'_>),
+    ) -> Result<(), AnkleError> {
         config.validate()?;
         let n = self.bed.len();
         let edem = config.model == ContactModel::Edem;
@@ -203,8 +295,10 @@ impl AnkleModel {
         let mut previous = vec![0.0; n];
         let mut forces = vec![0.0; n];
         let mut position = DVec3::ZERO;
-        let mut points = Vec::with_capacity(stance.len());
-        let mut pressures_pa = Vec::with_capacity(stance.len() * n);
+        // Eq. 2 as (E' A) / h with E' A per spring computed once: the same operations in the
+        // same order as Cartilage::spring_stiffness_n_per_m, one division per spring and point.
+        let modulus_pa = config.cartilage.aggregate_modulus_pa();
+        let modulus_area: Vec<f64> = self.bed.areas_m2.iter().map(|a| modulus_pa * a).collect();
         for (t, sp) in stance.iter().enumerate() {
             if !(sp.angle_rad.is_finite() && sp.force_n.is_finite()) {
                 return Err(AnkleError::InvalidParameter {
@@ -214,20 +308,22 @@ impl AnkleModel {
                 });
             }
             let offset = if edem { position } else { DVec3::ZERO };
+            let walk_hints = match per_point.as_deref_mut().and_then(|h| h.get_mut(t)) {
+                Some(h) if h.len() == n => h,
+                _ => &mut hints,
+            };
             self.bed.lengths(
                 sp.angle_rad,
                 offset,
                 config.threshold_m,
                 &mut lengths,
-                &mut hints,
+                walk_hints,
             );
             let mut nominal = 0usize;
             for i in 0..n {
                 let h = lengths[i];
                 if h.is_finite() && h > 0.0 {
-                    stiffness[i] = config
-                        .cartilage
-                        .spring_stiffness_n_per_m(self.bed.areas_m2[i], h);
+                    stiffness[i] = modulus_area[i] / h;
                     nominal += 1;
                 } else {
                     stiffness[i] = 0.0;
@@ -269,23 +365,17 @@ impl AnkleModel {
             if edem {
                 position = displacement;
             }
-            points.push(self.summarise(
-                sp,
+            record(&SolvedPoint {
+                stance: sp,
                 load_n,
-                &forces,
-                displacement,
-                k_lig * displacement,
+                forces_n: &forces,
+                displacement_m: displacement,
+                ligament_reaction_n: k_lig * displacement,
                 nominal,
-                eq.iterations,
-            ));
-            pressures_pa.extend(forces.iter().zip(&self.bed.areas_m2).map(|(f, a)| f / a));
+                iterations: eq.iterations,
+            });
         }
-        Ok(StanceSolution {
-            model: config.model,
-            points,
-            pressures_pa,
-            triangles: n,
-        })
+        Ok(())
     }
 
     fn bed_axis(&self) -> DVec3 {
@@ -320,17 +410,16 @@ impl AnkleModel {
         }
     }
 
-    #[allow(clippy::too_many_arguments)] // one private call site; a struct would only rename them
-    fn summarise(
-        &self,
-        sp: &StancePoint,
-        load_n: DVec3,
-        forces: &[f64],
-        displacement: DVec3,
-        ligament_reaction: DVec3,
-        nominal: usize,
-        iterations: usize,
-    ) -> PointSummary {
+    fn summarise(&self, point: &SolvedPoint<'_>) -> PointSummary {
+        let SolvedPoint {
+            stance: sp,
+            load_n,
+            forces_n: forces,
+            displacement_m: displacement,
+            ligament_reaction_n: ligament_reaction,
+            nominal,
+            iterations,
+        } = *point;
         let mut area = 0.0;
         let mut active = 0;
         let mut peak = (0.0f64, None::<usize>);

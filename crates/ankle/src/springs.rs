@@ -1,7 +1,8 @@
 //! The mattress of cartilage springs: one per talar triangle, from its centre along its normal
 //! to the tibial surface (seed 002, Methods; ray cast through a [`Bvh`]).
 
-use glam::{DQuat, DVec3};
+use glam::{DMat3, DQuat, DVec3};
+use stancelab_core::MeshError;
 
 use crate::bvh::Bvh;
 use crate::error::AnkleError;
@@ -34,10 +35,16 @@ impl SpringBed {
             which: "talus",
             reason: e.to_string(),
         })?;
-        geometry.tibia.validate().map_err(|e| AnkleError::BadMesh {
-            which: "tibia",
-            reason: e.to_string(),
-        })?;
+        // The tibia is only a ray-cast target: a triangle soup (non-manifold edges) will do.
+        match geometry.tibia.validate() {
+            Ok(()) | Err(MeshError::NonManifoldEdge { .. }) => {}
+            Err(e) => {
+                return Err(AnkleError::BadMesh {
+                    which: "tibia",
+                    reason: e.to_string(),
+                })
+            }
+        }
         let axis_direction =
             geometry
                 .axis_direction
@@ -106,14 +113,17 @@ impl SpringBed {
         out: &mut [f64],
         hints: &mut [u32],
     ) {
-        let to_tibia = DQuat::from_axis_angle(self.axis_direction, -angle_rad);
+        // origin = R (c + offset - a) + a = R c + (R (offset - a) + a); a matrix rotates in
+        // half the operations of the quaternion.
+        let to_tibia = DMat3::from_quat(DQuat::from_axis_angle(self.axis_direction, -angle_rad));
+        let shift = to_tibia * (talus_offset_m - self.axis_point_m) + self.axis_point_m;
         let springs = self
             .centres_m
             .iter()
             .zip(&self.normals)
             .zip(hints.iter_mut());
         for (slot, ((&c, &n), hint)) in out.iter_mut().zip(springs) {
-            let origin = to_tibia * (c + talus_offset_m - self.axis_point_m) + self.axis_point_m;
+            let origin = to_tibia * c + shift;
             let direction = to_tibia * n;
             *slot = self
                 .tibia

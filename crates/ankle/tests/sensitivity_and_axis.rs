@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use glam::{DQuat, DVec3};
-use stancelab_ankle::sensitivity::{sensitivity, SensitivityGrid};
+use stancelab_ankle::sensitivity::{sensitivity, SensitivityGrid, SensitivityRun};
 use stancelab_ankle::{default_stance, fit_cylinder, AnkleConfig, AnkleModel, ParametricAnkle};
 use stancelab_core::geometry::TriMesh;
 
@@ -52,6 +52,63 @@ fn threshold_dominates_ligament_modulus() {
         |_, _| false
     )
     .is_err());
+}
+
+/// EDEM peak pressure (Pa) on the 3 x 4 grid of `examples/grid_golden.rs`, printed by that
+/// example at commit 40b76be, before the sweep was sped up (walk hints per point, packed
+/// equilibrium, rows in parallel).
+const GOLDEN_3X4_PA: [f64; 12] = [
+    14275500.05674263,
+    14081033.63398878,
+    13899961.682932397,
+    13710993.9229079,
+    10023170.98087869,
+    9892795.741105264,
+    9750466.004448466,
+    9636205.139383944,
+    8602610.442212645,
+    8499833.81899871,
+    8400711.889016047,
+    8299521.736379828,
+];
+
+#[test]
+fn faster_grid_matches_the_old_surface() {
+    let model = AnkleModel::new(ParametricAnkle::default().build().expect("valid")).expect("valid");
+    let stance = default_stance(65);
+    let base = AnkleConfig::default();
+    let grid = SensitivityGrid {
+        threshold_steps: 3,
+        modulus_steps: 4,
+        ..SensitivityGrid::default()
+    };
+    let swept = sensitivity(&model, &stance, &base, &grid, |_, _| true).expect("solves");
+    // The same values as before the speed-up to 1e-9 relative (the ray-walk arithmetic now
+    // divides once per ray: differences are rounding, seen 4e-16).
+    for (new, old) in swept.peak_pressure_pa.iter().zip(GOLDEN_3X4_PA) {
+        assert!((new - old).abs() <= 1e-9 * old, "{new} vs {old}");
+    }
+    // The Web Worker's node-by-node run gives the same bits as the (parallel) sweep: each
+    // threshold row carries its own hints in both.
+    let mut run = SensitivityRun::new(&grid).expect("valid");
+    while run.step(&model, &stance, &base).expect("solves") {}
+    let stepped = run.finish(&base).expect("done");
+    assert_eq!(stepped.peak_pressure_pa, swept.peak_pressure_pa);
+    // And each node equals a full simulate() with its settings (hints only pick where the
+    // walks start; a ray on a shared edge may end in either triangle: 1e-12).
+    for (k, &value) in swept.peak_pressure_pa.iter().enumerate() {
+        let config = AnkleConfig {
+            threshold_m: swept.thresholds_m[k / 4],
+            ligament_modulus_pa: swept.moduli_pa[k % 4],
+            ..base
+        };
+        let full = model.simulate(&stance, &config).expect("solves");
+        let peak = full.peak_point().expect("points").peak_pressure_pa;
+        assert!(
+            (value - peak).abs() <= 1e-12 * peak,
+            "node {k}: {value} vs {peak}"
+        );
+    }
 }
 
 #[test]

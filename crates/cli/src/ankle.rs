@@ -10,8 +10,8 @@ use clap::{Args, ValueEnum};
 use serde_json::{json, Value};
 use stancelab_ankle::sensitivity::{sensitivity, SensitivityGrid};
 use stancelab_ankle::{
-    default_stance, parse_curve_csv, parse_joint_reaction_sto, AnkleConfig, AnkleModel,
-    ContactModel, ParametricAnkle, StancePoint, StanceSolution,
+    default_stance, parse_curve_csv, parse_joint_reaction_sto, AnkleConfig, AnkleGeometry,
+    AnkleModel, BoneImport, ContactModel, ParametricAnkle, StancePoint, StanceSolution,
 };
 
 /// Contact model on the command line.
@@ -38,6 +38,13 @@ pub struct AnkleArgs {
     /// Ligament Young's modulus, MPa.
     #[arg(long, default_value_t = 255.0)]
     pub ligament_mpa: f64,
+    /// Real talus surface (whole bone in its OpenSim body frame, metres; .vtp/.stl/.obj), e.g.
+    /// opensim_gait/geometry/r_talus.vtp of the shared data; needs --tibia.
+    #[arg(long, requires = "tibia")]
+    pub talus: Option<PathBuf>,
+    /// Real tibia surface (OpenSim body frame, metres; may be non-manifold); needs --talus.
+    #[arg(long, requires = "talus")]
+    pub tibia: Option<PathBuf>,
     /// Also run the 20 x 20 sensitivity grid (threshold 2.5-4.5 mm x ligaments 200-350 MPa).
     #[arg(long)]
     pub sensitivity: bool,
@@ -83,7 +90,20 @@ pub fn run(args: &AnkleArgs) -> Result<Value> {
         Some(path) => read_curve(path)?,
         None => default_stance(65),
     };
-    let model = AnkleModel::new(ParametricAnkle::default().build()?)?;
+    let (geometry, bones) = match (&args.talus, &args.tibia) {
+        (Some(talus), Some(tibia)) => {
+            let read = |p: &PathBuf| {
+                std::fs::read(p).with_context(|| format!("cannot read {}", p.display()))
+            };
+            let (t, b) = (read(talus)?, read(tibia)?);
+            let (tn, bn) = (talus.display().to_string(), tibia.display().to_string());
+            let (g, report) =
+                AnkleGeometry::from_mesh_bytes((&t, &tn), (&b, &bn), &BoneImport::default())?;
+            (g, Some(report))
+        }
+        _ => (ParametricAnkle::default().build()?, None),
+    };
+    let model = AnkleModel::new(geometry)?;
     let config = AnkleConfig {
         model: match args.model {
             ModelArg::Edem => ContactModel::Edem,
@@ -99,6 +119,7 @@ pub fn run(args: &AnkleArgs) -> Result<Value> {
     let solution = model.simulate(&stance, &config)?;
     let mut out = json!({
         "talar_triangles": model.bed.len(),
+        "bones": bones,
         "threshold_m": config.threshold_m,
         "ligament_modulus_pa": config.ligament_modulus_pa,
         "stance": summary(&solution),

@@ -32,6 +32,9 @@ pub struct ReadOptions<'a> {
     pub units: Units,
     /// Remove zero-area triangles instead of failing on the first one (default: fail).
     pub drop_degenerate: bool,
+    /// Accept edges shared by more than two triangles (a triangle soup, such as OpenSim's
+    /// `r_tibia.vtp`, used only as a ray-cast target); every other check still applies.
+    pub allow_non_manifold: bool,
 }
 
 /// A mesh read from a file and checked with [`TriMesh::validate`].
@@ -130,6 +133,7 @@ pub fn read_mesh(
             name: name_hint,
             units,
             drop_degenerate: false,
+            allow_non_manifold: false,
         },
     )
 }
@@ -209,7 +213,11 @@ fn import(bytes: &[u8], options: &ReadOptions<'_>) -> Result<ImportedMesh, MeshI
         mesh = mesh.scaled(unit.metres_per_unit());
     }
     let dropped_degenerate = handle_degenerate(&mut mesh, &mut sources, options.drop_degenerate)?;
-    mesh.validate().map_err(|e| invalid(e, &sources))?;
+    match mesh.validate() {
+        // The manifold check is validate()'s last: every other check has passed.
+        Err(MeshError::NonManifoldEdge { .. }) if options.allow_non_manifold => {}
+        other => other.map_err(|e| invalid(e, &sources))?,
+    }
     Ok(ImportedMesh {
         extent_m: extent * unit.metres_per_unit(),
         mesh,

@@ -192,6 +192,7 @@ fn degenerate_triangles_are_named_or_dropped() {
         name: Some("deg.obj"),
         units: Units::Metres,
         drop_degenerate: true,
+        allow_non_manifold: false,
     };
     let m = read_mesh_with(obj, &options).unwrap();
     assert_eq!(m.dropped_degenerate, 2);
