@@ -185,6 +185,37 @@ fn columns(r: &[f64], rh: &[Vec<f64>], steps: &[f64]) -> Result<Vec<Vec<f64>>, D
         .collect()
 }
 
+/// Jacobian columns (one per unknown, one entry per residual).
+type Columns = Vec<Vec<f64>>;
+
+/// Residuals at `x` and, when `with_jacobian`, the forward-difference Jacobian there, evaluated
+/// together ([`evaluate_all`]); `evaluations` counts them.
+fn evaluate_at<F>(
+    f: &F,
+    unknowns: &[Unknown],
+    x: &[f64],
+    with_jacobian: bool,
+    evaluations: &mut usize,
+) -> Result<(Vec<f64>, Option<Columns>), DiagnoseError>
+where
+    F: Fn(&[f64], &mut Vec<f64>) -> Result<(), DiagnoseError> + Sync,
+{
+    let (mut points, steps) = difference_points(unknowns, x);
+    if !with_jacobian {
+        points.clear();
+    }
+    points.insert(0, x.to_vec());
+    let mut all = evaluate_all(f, &points)?;
+    *evaluations += all.len();
+    let r = all.remove(0);
+    let jacobian = if with_jacobian {
+        Some(columns(&r, &all, &steps)?)
+    } else {
+        None
+    };
+    Ok((r, jacobian))
+}
+
 /// Steps smaller than this fraction of every unknown's difference step are below what the
 /// forward-difference Jacobian resolves: the fit has converged.
 const STEP_RESOLUTION: f64 = 0.1;
@@ -225,24 +256,11 @@ where
     let mut evaluations = 0;
     let mut iterations = 0;
     // The residuals at x, and the Jacobian there when known.
-    let (mut r, mut jac) = {
-        let (mut points, steps) = difference_points(unknowns, &x);
-        let with_jacobian = speculate && p > 0 && options.max_iterations > 0;
-        if !with_jacobian {
-            points.clear();
-        }
-        points.insert(0, x.clone());
-        let mut all = evaluate_all(&f, &points)?;
-        evaluations += all.len();
-        let r = all.remove(0);
-        let jac = if with_jacobian {
-            iterations += 1;
-            Some(columns(&r, &all, &steps)?)
-        } else {
-            None
-        };
-        (r, jac)
-    };
+    let with_jacobian = speculate && p > 0 && options.max_iterations > 0;
+    let (mut r, mut jac) = evaluate_at(&f, unknowns, &x, with_jacobian, &mut evaluations)?;
+    if with_jacobian {
+        iterations += 1;
+    }
     let n = r.len();
     let mut cost = sum_squares(&r);
     let mut lambda = options.initial_lambda;
@@ -288,14 +306,7 @@ where
             }
             // The trial point, and (in parallel) the Jacobian there in case it is kept.
             let more = speculate && iterations < options.max_iterations;
-            let (mut points, steps) = difference_points(unknowns, &xt);
-            if !more {
-                points.clear();
-            }
-            points.insert(0, xt.clone());
-            let mut all = evaluate_all(&f, &points)?;
-            evaluations += all.len();
-            let trial_r = all.remove(0);
+            let (trial_r, trial_jac) = evaluate_at(&f, unknowns, &xt, more, &mut evaluations)?;
             if trial_r.len() != n {
                 return Err(DiagnoseError::Fit {
                     reason: format!("residual count changed from {n} to {}", trial_r.len()),
@@ -304,12 +315,10 @@ where
             let trial_cost = sum_squares(&trial_r);
             if trial_cost < cost {
                 let gain = (cost - trial_cost) / cost.max(f64::MIN_POSITIVE);
-                let next_jac = if more {
+                if trial_jac.is_some() {
                     iterations += 1;
-                    Some(columns(&trial_r, &all, &steps)?)
-                } else {
-                    None
-                };
+                }
+                let next_jac = trial_jac;
                 kept = Some((xt, trial_r, trial_cost, next_jac));
                 lambda = (lambda / 3.0).max(1e-9);
                 stop = gain < options.relative_tolerance;

@@ -280,16 +280,16 @@ pub fn simulate_load_driven(
         // First frame: no rate (the rate term multiplies zero).
         let inv_dt = if previous.is_some() { 1.0 / dt } else { 0.0 };
         let prev = previous.as_ref();
-        tilt = solve_frame(
-            &geometry,
+        let problem = FrameProblem {
+            g: &geometry,
             model,
-            tilt,
-            prev,
+            previous: prev,
             inv_dt,
-            load,
-            frame.cop_m,
+            load_n: load,
+            cop: frame.cop_m,
             options,
-        );
+        };
+        tilt = solve_frame(&problem, tilt);
         // Final evaluation with the same rates the solve used, over the clusters that reach
         // the ground (all elements' positions only when they are kept).
         let rotation = geometry.rotation(&tilt);
@@ -430,17 +430,29 @@ fn frame_geometry(elements: &ContactElements, poses: &crate::solve::SegmentPoses
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn solve_frame(
-    g: &FrameGeometry,
-    model: &ContactModel,
-    start: Tilt,
-    previous: Option<&Previous>,
+/// One frame's solve: its geometry, the contact model, the previous frame (for rates), the
+/// measured load and centre of pressure, and the settings.
+#[derive(Clone, Copy)]
+struct FrameProblem<'a> {
+    g: &'a FrameGeometry,
+    model: &'a ContactModel,
+    previous: Option<&'a Previous>,
     inv_dt: f64,
     load_n: f64,
     cop: DVec2,
-    options: &LoadDrivenOptions,
-) -> Tilt {
+    options: &'a LoadDrivenOptions,
+}
+
+fn solve_frame(p: &FrameProblem<'_>, start: Tilt) -> Tilt {
+    let FrameProblem {
+        g,
+        model,
+        previous,
+        inv_dt,
+        load_n,
+        cop,
+        options,
+    } = *p;
     let mut t = start;
     // Height at which the lowest element just touches, for the current tilt.
     let touching = |t: &Tilt| {
@@ -466,17 +478,11 @@ fn solve_frame(
     // Phase 1: height alone (force is monotone in height) until the load is roughly right, so
     // the tilt Newton steps start with a well-developed contact patch.
     if !full_tilt || (e.force_n - load_n).abs() > 0.2 * load_n {
-        newton(
-            g, model, &mut t, &mut e, previous, inv_dt, load_n, cop, options, false, 1e-3,
-        );
+        newton(p, &mut t, &mut e, false, 1e-3);
     }
-    newton(
-        g, model, &mut t, &mut e, previous, inv_dt, load_n, cop, options, full_tilt, 0.0,
-    );
+    newton(p, &mut t, &mut e, full_tilt, 0.0);
     if full_tilt && !converged(&e, load_n, options) {
-        least_squares_cop(
-            g, model, &mut t, &mut e, previous, inv_dt, load_n, cop, options,
-        );
+        least_squares_cop(p, &mut t, &mut e);
     }
     t
 }
@@ -496,23 +502,17 @@ fn converged(e: &Evaluation, load_n: f64, options: &LoadDrivenOptions) -> bool {
 /// implicit differentiation (`dh/dq = -(dF/dq) / (dF/dh)`). It stops at a stationary point
 /// rather than at an iteration count, so the solved pose is a smooth function of the model's
 /// parameters: a calibration's finite differences see the model, not where a search gave up.
-#[allow(clippy::too_many_arguments)]
-fn least_squares_cop(
-    g: &FrameGeometry,
-    model: &ContactModel,
-    t: &mut Tilt,
-    e: &mut Evaluation,
-    previous: Option<&Previous>,
-    inv_dt: f64,
-    load_n: f64,
-    cop: DVec2,
-    options: &LoadDrivenOptions,
-) {
-    let match_force = |t: &mut Tilt, e: &mut Evaluation| {
-        newton(
-            g, model, t, e, previous, inv_dt, load_n, cop, options, false, 0.0,
-        );
-    };
+fn least_squares_cop(p: &FrameProblem<'_>, t: &mut Tilt, e: &mut Evaluation) {
+    let FrameProblem {
+        g,
+        model,
+        previous,
+        inv_dt,
+        cop,
+        options,
+        ..
+    } = *p;
+    let match_force = |t: &mut Tilt, e: &mut Evaluation| newton(p, t, e, false, 0.0);
     match_force(t, e);
     if e.force_n <= 0.0 {
         return;
@@ -600,20 +600,22 @@ fn least_squares_cop(
 /// Damped Newton iterations on (height) or (height, pitch, roll) with backtracking on the
 /// scaled residual. Stops at the tolerances, at `loose_force_tolerance` on the force when that
 /// is not zero, or when no step improves.
-#[allow(clippy::too_many_arguments)]
 fn newton(
-    g: &FrameGeometry,
-    model: &ContactModel,
+    p: &FrameProblem<'_>,
     t: &mut Tilt,
     e: &mut Evaluation,
-    previous: Option<&Previous>,
-    inv_dt: f64,
-    load_n: f64,
-    cop: DVec2,
-    options: &LoadDrivenOptions,
     tilt: bool,
     loose_force_tolerance: f64,
 ) {
+    let FrameProblem {
+        g,
+        model,
+        previous,
+        inv_dt,
+        load_n,
+        cop,
+        options,
+    } = *p;
     let lever_m = 0.1;
     let force_scale = load_n.max(options.low_load_n);
     let force_tolerance = if loose_force_tolerance > 0.0 {
