@@ -269,6 +269,20 @@ fn report(outcomes: &[suite::Outcome], planned: usize) -> String {
         "| two-effect trials: both named | {two_ok} / {} |",
         two.len()
     );
+    let two_errors: Vec<f64> = two
+        .iter()
+        .flat_map(|o| {
+            o.case
+                .hidden
+                .iter()
+                .filter_map(|h| suite::parameter_error(*h, &o.diagnosis))
+        })
+        .collect();
+    println!(
+        "| two-effect trials: main parameters within 15 % of truth | {} / {} |",
+        two_errors.iter().filter(|e| **e <= 0.15).count(),
+        two_errors.len()
+    );
     let secs: Vec<f64> = outcomes.iter().map(|o| o.seconds).collect();
     let mean = secs.iter().sum::<f64>() / secs.len().max(1) as f64;
     let max = secs.iter().copied().fold(0.0, f64::max);

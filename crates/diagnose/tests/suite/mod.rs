@@ -179,11 +179,14 @@ pub fn names(effects: &[Effect]) -> String {
     }
 }
 
-/// The main parameter of an effect in a diagnosis's named step, and its truth.
+/// The relative error of an effect's main parameter in the diagnosis's final model (named
+/// effects are refitted together at each step), against its truth.
 pub fn parameter_error(effect: Effect, d: &Diagnosis) -> Option<f64> {
-    let step = d.steps.iter().find(|s| s.effect == effect)?;
+    // The final model's values: refitted with every effect named after this one too.
+    d.steps.iter().find(|s| s.effect == effect)?;
     let get = |k: &str| {
-        step.parameters
+        d.final_calibration
+            .parameters
             .get(&format!("{}.{k}", effect.name()))
             .map(|e| e.value)
     };
