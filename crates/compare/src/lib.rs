@@ -55,8 +55,9 @@ pub use metrics::{
 };
 pub use regional::{area_force_series_n, CONTACT_THRESHOLD_PA};
 pub use registration::{
-    register_from_footprint, FootprintRegistration, FOOTPRINT_THRESHOLD_FRACTION,
-    PROGRESSION_MIN_FRACTION, PROGRESSION_WINDOW,
+    register_from_footprint, side_from_outline, FootprintRegistration,
+    FOOTPRINT_THRESHOLD_FRACTION, OUTLINE_MIN_MASKED_FRACTION, PROGRESSION_MIN_FRACTION,
+    PROGRESSION_WINDOW,
 };
 pub use stance::{detect_stances, StanceInterval, StanceThresholds};
 pub use stancelab_core::geometry::sole::FineRegion;

@@ -151,3 +151,61 @@ fn oriented_by_progression(
         ..shape
     })
 }
+
+/// Least share of the grid's cells outside the sensor outline for [`side_from_outline`] to read
+/// an insole's outline (a plate has none).
+pub const OUTLINE_MIN_MASKED_FRACTION: f64 = 0.1;
+
+/// Distal share of the outline's length whose cells make the toe box.
+const TOE_BOX_FRACTION: f64 = 0.2;
+
+/// Which foot an insole is for, from its outline: the toe box bulges towards the big toe, so its
+/// cells' centroid lies medial of the centroid of the whole outline (across `frame`'s anterior
+/// axis). `None` when the recording has no outline (fewer than [`OUTLINE_MIN_MASKED_FRACTION`]
+/// of the cells outside it: a plate) or the bulge is under a tenth of a cell. Insoles are shaped
+/// by the foot they are made for, so this holds where the footprint's arch does not (a shod foot
+/// loads its arch on the insole).
+#[must_use]
+pub fn side_from_outline(maps: &MapSeries, frame: &FootFrame) -> Option<Side> {
+    let cells = maps.rows * maps.cols;
+    let inside: Vec<usize> = (0..cells)
+        .filter(|&c| maps.sensor_mask.get(c).copied().unwrap_or(false))
+        .collect();
+    let masked = cells - inside.len();
+    if inside.is_empty() || (masked as f64) < OUTLINE_MIN_MASKED_FRACTION * cells as f64 {
+        return None;
+    }
+    let points: Vec<DVec2> = inside.iter().map(|&c| maps.cell_centre_m(c)).collect();
+    let centroid = points.iter().copied().sum::<DVec2>() / points.len() as f64;
+    let along: Vec<f64> = points
+        .iter()
+        .map(|p| (*p - centroid).dot(frame.anterior))
+        .collect();
+    let (lo, hi) = along
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let cut = hi - TOE_BOX_FRACTION * (hi - lo);
+    let across = frame.anterior.perp();
+    let toe_box: Vec<f64> = points
+        .iter()
+        .zip(&along)
+        .filter(|(_, a)| **a >= cut)
+        .map(|(p, _)| (*p - centroid).dot(across))
+        .collect();
+    if toe_box.is_empty() {
+        return None;
+    }
+    let bulge_m = toe_box.iter().sum::<f64>() / toe_box.len() as f64;
+    let cell_m = maps.col_pitch_m.min(maps.row_pitch_m);
+    if bulge_m.abs() < 0.1 * cell_m {
+        return None;
+    }
+    // FootFrame::medial: a right foot's medial side is anterior.perp().
+    Some(if bulge_m > 0.0 {
+        Side::Right
+    } else {
+        Side::Left
+    })
+}

@@ -9,10 +9,11 @@ mod common;
 
 use glam::DVec2;
 use stancelab_compare::{
-    area_force_series_n, detect_instants, detect_stances, register_from_footprint, Area,
-    InstantInputs, MapSeries, MidstanceMethod, RegionMasks, StanceInterval, StanceThresholds,
-    Subarea, MIN_INSTANT_GAP_FRACTION,
+    area_force_series_n, detect_instants, detect_stances, register_from_footprint,
+    side_from_outline, Area, InstantInputs, MapSeries, MidstanceMethod, RegionMasks,
+    StanceInterval, StanceThresholds, Subarea, MIN_INSTANT_GAP_FRACTION,
 };
+use stancelab_core::geometry::Side;
 use stancelab_trial::{import_pressure, ImportOptions};
 
 /// As tests/stance_real.rs: in-shoe insoles read up to 40 N in swing.
@@ -147,6 +148,27 @@ fn insole_heel_to_toe_direction_survives_end_frame_artefacts() {
                 reg.frame.anterior,
                 clean.frame.anterior
             );
+        }
+    }
+}
+
+/// Which foot each insole is for, on every complete stance: from the outline (the toe box bulges
+/// to the big toe) and, independently, from the footprint's arch; both give the files' own L and
+/// R. Before the importer reversed each row (asf.rs: the export is a view from above) both read
+/// the left insole as a right foot and the outline read the right insole as a left one.
+#[test]
+fn each_insole_is_the_foot_its_file_names() {
+    for (name, side) in [("FrasP01L.asf", Side::Left), ("FrasP01R.asf", Side::Right)] {
+        let (maps, _, stances) = insole(name);
+        assert!(!stances.is_empty(), "{name}");
+        for s in &stances {
+            let r = register_from_footprint(&maps, s, None).expect("registration");
+            assert_eq!(side_from_outline(&maps, &r.frame), Some(side), "{name} outline, stance {s:?}");
+            assert_eq!(r.frame.side, side, "{name} arch, stance {s:?}");
+            // A plate has no outline: no answer from it.
+            let mut plate = maps.clone();
+            plate.sensor_mask.iter_mut().for_each(|m| *m = true);
+            assert_eq!(side_from_outline(&plate, &r.frame), None);
         }
     }
 }

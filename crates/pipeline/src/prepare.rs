@@ -8,9 +8,9 @@ use glam::{DQuat, DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 use stancelab_compare::{
     area_force_series_n, detect_instants, detect_stances, foot_frame_from_markers,
-    foot_marker_height_m, lab_to_grid_m, register_from_footprint, Area, FloorLandmarks,
-    FootDimensions, FootFrame, InstantInputs, MapSeries, RegionMasks, StanceInstants,
-    StanceInterval, StanceThresholds, Subarea,
+    foot_marker_height_m, lab_to_grid_m, register_from_footprint, side_from_outline, Area,
+    FloorLandmarks, FootDimensions, FootFrame, InstantInputs, MapSeries, RegionMasks,
+    StanceInstants, StanceInterval, StanceThresholds, Subarea,
 };
 use stancelab_core::geometry::{ContactElements, Side, SoleMesh, SoleParams};
 use stancelab_core::raster::SensorGrid;
@@ -154,7 +154,7 @@ pub fn prepare(trial: &Trial, options: &PrepareOptions) -> Result<PreparedTrial,
     let rec = trial.pressure.first().ok_or(PipelineError::NoPressure)?;
     let measured = MapSeries::from_measured(rec).at("pressure recording 0")?;
     let subject = trial.subject.as_ref();
-    let side = core_side(subject.and_then(|s| s.side).or(rec.foot));
+    let declared = subject.and_then(|s| s.side).or(rec.foot);
     let total = rec.total_force_series_n().at("total load")?;
     let stances = detect_stances(
         &total,
@@ -196,6 +196,28 @@ pub fn prepare(trial: &Trial, options: &PrepareOptions) -> Result<PreparedTrial,
         (0.0..=grid_w).contains(&g.x) && (0.0..=grid_h).contains(&g.y)
     };
     let mut notes = Vec::new();
+    // The side: the subject's or the recording's, else the insole's outline (its toe box bulges
+    // to the big toe), else the footprint's arch, else right.
+    let side = match declared {
+        Some(s) => core_side(Some(s)),
+        None => match register_from_footprint(&measured, &stance, None) {
+            Ok(r) => {
+                let (side, from) = match side_from_outline(&measured, &r.frame) {
+                    Some(s) => (s, "the insole's outline"),
+                    None => (r.frame.side, "the footprint's arch"),
+                };
+                notes.push(format!(
+                    "the trial does not say which foot: {} foot, from {from} (set the subject's side to override)",
+                    match side {
+                        Side::Left => "left",
+                        Side::Right => "right",
+                    }
+                ));
+                side
+            }
+            Err(_) => Side::Right,
+        },
+    };
     let markers = usable_markers(trial, side).filter(|(m, foot)| {
         let k = marker_frame(m, mid_t);
         let over = [foot.heel, foot.first_metatarsal_head, foot.fifth_metatarsal_head]

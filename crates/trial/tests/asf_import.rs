@@ -70,9 +70,10 @@ fn b_cells_are_masked_identically_in_both_insoles() {
     // Counted by fscan_reference.py's parser and by hand from frame 1: 305 `B` cells, 955 sensels.
     assert_eq!(left.masked_cell_count(), 305);
     assert_eq!(right.masked_cell_count(), 305);
-    // Masked cells are stored as 0.0, and frame 1 row 0 is `B` x 9 then 7 sensels (file line 32).
-    assert!(left.mask[..9].iter().all(|inside| !inside));
-    assert!(left.mask[9..16].iter().all(|&inside| inside));
+    // Masked cells are stored as 0.0, and frame 1 row 0 is `B` x 9 then 7 sensels (file line 32);
+    // file column c is grid column 20 - c (the image is seen from above: asf.rs docs).
+    assert!(left.mask[12..21].iter().all(|inside| !inside));
+    assert!(left.mask[5..12].iter().all(|&inside| inside));
     for (cell, inside) in left.mask.iter().enumerate() {
         if !inside {
             assert!((0..205).all(|frame| left.frames_pa[frame * 1260 + cell] == 0.0));
@@ -83,9 +84,10 @@ fn b_cells_are_masked_identically_in_both_insoles() {
 #[test]
 fn kpa_values_become_pa() {
     let left = import(FSCAN_LEFT);
-    // Frame 1, row 20 (0-based), file line 52: `0,0,0,0,0,18,0,18,...`: 18 kPa at column 5.
-    assert_eq!(left.frame(0).expect("frame 0")[20 * 21 + 5], 18_000.0);
-    assert_eq!(left.frame(0).expect("frame 0")[21 * 21 + 4], 36_000.0);
+    // Frame 1, row 20 (0-based), file line 52: `0,0,0,0,0,18,0,18,...`: 18 kPa at file column
+    // 5, grid column 15.
+    assert_eq!(left.frame(0).expect("frame 0")[20 * 21 + 15], 18_000.0);
+    assert_eq!(left.frame(0).expect("frame 0")[21 * 21 + 16], 36_000.0);
 }
 
 #[test]

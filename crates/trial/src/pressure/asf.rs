@@ -5,6 +5,14 @@
 //! `SECONDS_PER_FRAME 0.032`, `UNITS KPa`, `START_FRAME 1`, `END_FRAME 205`, free text after `COMMENTS:`),
 //! then `ASCII_DATA @@`; each frame is a `Frame N` line and ROWS comma-separated lines of COLS cells, where `B`
 //! marks a cell outside the insole outline (masked); the file ends with `@@`. Row 0 is at the toes.
+//!
+//! Handedness: F-Scan writes the insole image as seen from above (the dorsal view its software
+//! shows), row 0 at the top and column 0 on the left: the right insole's toe end sits on the
+//! left (the big-toe side). stancelab's grid frame is right-handed seen from above (x along the
+//! columns, y along the rows, z up), in which that image, read as it is, would be mirrored (a
+//! right insole would have the outline of a left one). Each row's columns are therefore reversed
+//! on import: grid column `cols - 1 - c` is file column `c`, a half turn of the image, not a
+//! mirror. Error messages name the file's own rows and columns.
 
 use std::collections::BTreeMap;
 
@@ -401,6 +409,13 @@ fn read_frames<'a>(
             last_line,
             "no frames after ASCII_DATA",
         ));
+    }
+    // File column c is grid column cols - 1 - c (module docs: the image is seen from above).
+    for row in values.chunks_exact_mut(cols.max(1)) {
+        row.reverse();
+    }
+    for row in mask.chunks_exact_mut(cols.max(1)) {
+        row.reverse();
     }
     Ok(Frames { values, mask })
 }
