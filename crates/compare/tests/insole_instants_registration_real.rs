@@ -163,7 +163,11 @@ fn each_insole_is_the_foot_its_file_names() {
         assert!(!stances.is_empty(), "{name}");
         for s in &stances {
             let r = register_from_footprint(&maps, s, None).expect("registration");
-            assert_eq!(side_from_outline(&maps, &r.frame), Some(side), "{name} outline, stance {s:?}");
+            assert_eq!(
+                side_from_outline(&maps, &r.frame),
+                Some(side),
+                "{name} outline, stance {s:?}"
+            );
             assert_eq!(r.frame.side, side, "{name} arch, stance {s:?}");
             // A plate has no outline: no answer from it.
             let mut plate = maps.clone();
