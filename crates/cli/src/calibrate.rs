@@ -8,14 +8,14 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde_json::json;
 use stancelab_diagnose::{calibrate, CalibrateOptions, Effect};
-use stancelab_pipeline::{ModelConfig, PrepareOptions};
+use stancelab_pipeline::{ModelConfig, PrepareOptions, PreparedTrial};
 
 use crate::compare::prepare_file;
 use crate::io;
 
-/// Arguments of `stancelab calibrate`.
+/// The trial and start model of `stancelab calibrate` and `stancelab diagnose`.
 #[derive(Args, Debug)]
-pub struct CalibrateArgs {
+pub struct FitArgs {
     /// The measured trial (.stlb bundle, or any file `stancelab import` reads).
     pub trial: PathBuf,
     /// Which detected stance (0-based); default: the first complete one.
@@ -25,6 +25,29 @@ pub struct CalibrateArgs {
     /// linear law with k = 2e7 Pa/m, c = 0.
     #[arg(long)]
     pub model: Option<PathBuf>,
+}
+
+impl FitArgs {
+    /// The trial's name, the prepared trial and the start model.
+    pub fn load(&self) -> Result<(String, PreparedTrial, ModelConfig)> {
+        let prepared = prepare_file(
+            &self.trial,
+            &PrepareOptions {
+                stance: self.stance,
+                ..PrepareOptions::default()
+            },
+        )?;
+        let model = start_model(self.model.as_ref())?;
+        Ok((self.trial.display().to_string(), prepared, model))
+    }
+}
+
+/// Arguments of `stancelab calibrate`.
+#[derive(Args, Debug)]
+pub struct CalibrateArgs {
+    /// Trial, stance and start model.
+    #[command(flatten)]
+    pub fit: FitArgs,
     /// Effects to fit with the stiffness, comma-separated stable names (damping,
     /// nonlinear-stiffness, regional-stiffness, thickness-stiffness, geometry-offset,
     /// toe-flexion, sensor-blur, sensor-saturation).
@@ -72,15 +95,7 @@ pub fn parse_effects(names: &[String]) -> Result<Vec<Effect>> {
 
 /// Runs the subcommand and returns its JSON.
 pub fn run(args: &CalibrateArgs) -> Result<serde_json::Value> {
-    let name = args.trial.display().to_string();
-    let prepared = prepare_file(
-        &args.trial,
-        &PrepareOptions {
-            stance: args.stance,
-            ..PrepareOptions::default()
-        },
-    )?;
-    let model = start_model(args.model.as_ref())?;
+    let (name, prepared, model) = args.fit.load()?;
     let effects = parse_effects(&args.effects)?;
     let options = CalibrateOptions {
         refinement: args.refinement,

@@ -2,28 +2,19 @@
 //! locate significant disagreement, name the missing effect, refit, and show the gap shrink
 //! (`stancelab_diagnose::diagnose`), with seed 000's error tables before and after.
 
-use std::path::PathBuf;
-
 use anyhow::{Context, Result};
 use clap::Args;
 use serde_json::json;
 use stancelab_diagnose::{diagnose, DiagnoseOptions};
-use stancelab_pipeline::PrepareOptions;
 
-use crate::calibrate::start_model;
-use crate::compare::prepare_file;
+use crate::calibrate::FitArgs;
 
 /// Arguments of `stancelab diagnose`.
 #[derive(Args, Debug)]
 pub struct DiagnoseArgs {
-    /// The measured trial (.stlb bundle, or any file `stancelab import` reads).
-    pub trial: PathBuf,
-    /// Which detected stance (0-based); default: the first complete one.
-    #[arg(long)]
-    pub stance: Option<usize>,
-    /// Start model as JSON (a `ModelConfig`); default: the linear law, k = 2e7 Pa/m, c = 0.
-    #[arg(long)]
-    pub model: Option<PathBuf>,
+    /// Trial, stance and start model.
+    #[command(flatten)]
+    pub fit: FitArgs,
     /// Smallest relative drop of the held-out RMSE that names an effect.
     #[arg(long, default_value_t = 0.05)]
     pub min_gain: f64,
@@ -37,15 +28,7 @@ pub struct DiagnoseArgs {
 
 /// Runs the subcommand and returns its JSON.
 pub fn run(args: &DiagnoseArgs) -> Result<serde_json::Value> {
-    let name = args.trial.display().to_string();
-    let prepared = prepare_file(
-        &args.trial,
-        &PrepareOptions {
-            stance: args.stance,
-            ..PrepareOptions::default()
-        },
-    )?;
-    let model = start_model(args.model.as_ref())?;
+    let (name, prepared, model) = args.fit.load()?;
     let options = DiagnoseOptions {
         min_relative_gain: args.min_gain,
         max_steps: args.max_steps,

@@ -61,6 +61,22 @@ fn length(what: &str, found: usize, expected: usize) -> Result<(), ResultsError>
     }
 }
 
+/// Every index of the flat vertex-index triples `triangles` names one of `vertices` vertices.
+fn check_vertex_indices(triangles: &[u32], vertices: usize) -> Result<(), ResultsError> {
+    match triangles
+        .iter()
+        .enumerate()
+        .find(|(_, &v)| v as usize >= vertices)
+    {
+        Some((t, &v)) => Err(ResultsError::Vertex {
+            triangle: t / 3,
+            vertex: v,
+            vertices,
+        }),
+        None => Ok(()),
+    }
+}
+
 fn check_shapes(doc: &ResultsDocument) -> Result<(), ResultsError> {
     let sole = &doc.sole;
     let triangles = sole.triangle_segment.len();
@@ -70,19 +86,7 @@ fn check_shapes(doc: &ResultsDocument) -> Result<(), ResultsError> {
         sole.positions_m.len(),
         3 * sole.vertex_segment.len(),
     )?;
-    let vertices = sole.vertex_segment.len();
-    if let Some((t, &v)) = sole
-        .triangles
-        .iter()
-        .enumerate()
-        .find(|(_, &v)| v as usize >= vertices)
-    {
-        return Err(ResultsError::Vertex {
-            triangle: t / 3,
-            vertex: v,
-            vertices,
-        });
-    }
+    check_vertex_indices(&sole.triangles, sole.vertex_segment.len())?;
     let sim = &doc.simulation;
     let frames = sim.times_s.len();
     for (what, n) in [
@@ -148,19 +152,7 @@ pub fn check_ankle(ankle: &AnkleSection) -> Result<(), ResultsError> {
             });
         }
     }
-    let vertices = ankle.positions_m.len() / 3;
-    if let Some((t, &v)) = ankle
-        .triangles
-        .iter()
-        .enumerate()
-        .find(|(_, &v)| v as usize >= vertices)
-    {
-        return Err(ResultsError::Vertex {
-            triangle: t / 3,
-            vertex: v,
-            vertices,
-        });
-    }
+    check_vertex_indices(&ankle.triangles, ankle.positions_m.len() / 3)?;
     length(
         "ankle.pressure_pa",
         ankle.pressure_pa.len(),

@@ -443,16 +443,16 @@ struct FrameProblem<'a> {
     options: &'a LoadDrivenOptions,
 }
 
+impl FrameProblem<'_> {
+    /// Force, moments about the measured centre of pressure and their Jacobian at `t`.
+    fn evaluate(&self, t: &Tilt) -> Evaluation {
+        self.g
+            .evaluate(self.model, t, self.previous, self.inv_dt, self.cop)
+    }
+}
+
 fn solve_frame(p: &FrameProblem<'_>, start: Tilt) -> Tilt {
-    let FrameProblem {
-        g,
-        model,
-        previous,
-        inv_dt,
-        load_n,
-        cop,
-        options,
-    } = *p;
+    let (g, load_n, options) = (p.g, p.load_n, p.options);
     let mut t = start;
     // Height at which the lowest element just touches, for the current tilt.
     let touching = |t: &Tilt| {
@@ -470,10 +470,10 @@ fn solve_frame(p: &FrameProblem<'_>, start: Tilt) -> Tilt {
     }
     let full_tilt = load_n >= options.low_load_n;
     // If the foot is out of contact, start from touching so the Jacobian is not zero.
-    let mut e = g.evaluate(model, &t, previous, inv_dt, cop);
+    let mut e = p.evaluate(&t);
     if e.force_n <= 0.0 {
         t.height_m = touching(&t) - 1e-4;
-        e = g.evaluate(model, &t, previous, inv_dt, cop);
+        e = p.evaluate(&t);
     }
     // Phase 1: height alone (force is monotone in height) until the load is roughly right, so
     // the tilt Newton steps start with a well-developed contact patch.
@@ -503,15 +503,7 @@ fn converged(e: &Evaluation, load_n: f64, options: &LoadDrivenOptions) -> bool {
 /// rather than at an iteration count, so the solved pose is a smooth function of the model's
 /// parameters: a calibration's finite differences see the model, not where a search gave up.
 fn least_squares_cop(p: &FrameProblem<'_>, t: &mut Tilt, e: &mut Evaluation) {
-    let FrameProblem {
-        g,
-        model,
-        previous,
-        inv_dt,
-        cop,
-        options,
-        ..
-    } = *p;
+    let options = p.options;
     let match_force = |t: &mut Tilt, e: &mut Evaluation| newton(p, t, e, false, 0.0);
     match_force(t, e);
     if e.force_n <= 0.0 {
@@ -570,7 +562,7 @@ fn least_squares_cop(p: &FrameProblem<'_>, t: &mut Tilt, e: &mut Evaluation) {
                     pitch_rad: t.pitch_rad + dp / scale,
                     roll_rad: t.roll_rad + dr / scale,
                 };
-                let mut ec = g.evaluate(model, &candidate, previous, inv_dt, cop);
+                let mut ec = p.evaluate(&candidate);
                 if ec.force_n > 0.0 {
                     match_force(&mut candidate, &mut ec);
                 }
@@ -607,15 +599,7 @@ fn newton(
     tilt: bool,
     loose_force_tolerance: f64,
 ) {
-    let FrameProblem {
-        g,
-        model,
-        previous,
-        inv_dt,
-        load_n,
-        cop,
-        options,
-    } = *p;
+    let (load_n, options) = (p.load_n, p.options);
     let lever_m = 0.1;
     let force_scale = load_n.max(options.low_load_n);
     let force_tolerance = if loose_force_tolerance > 0.0 {
@@ -674,7 +658,7 @@ fn newton(
                     pitch_rad: t.pitch_rad + fraction * candidate_step[1],
                     roll_rad: t.roll_rad + fraction * candidate_step[2],
                 };
-                let ec = g.evaluate(model, &candidate, previous, inv_dt, cop);
+                let ec = p.evaluate(&candidate);
                 if ec.force_n > 0.0 && merit(&ec) < current {
                     *t = candidate;
                     *e = ec;
