@@ -59,7 +59,8 @@ EFFECTS = [
 
 # ----------------------------------------------------------------------------- real walk data
 def read_trc(path):
-    lines = open(path).read().split("\n")
+    with open(path) as fh:
+        lines = fh.read().split("\n")
     names = [n for n in lines[3].split("\t")[2:] if n.strip()]
     rows = [ln.split("\t") for ln in lines[6:] if ln.strip()]
     n = len(names)
@@ -239,7 +240,11 @@ class Foot:
         if nrm[0] < 0:
             nrm = -nrm
         ahead = (X - p5[0]) * nrm[0] + (Y - p5[1]) * nrm[1]
-        self.toe = M & (ahead > 0)
+        self.toe = M & (ahead > 0)  # the toes (regions, relief)
+        # the segment that turns with the MTP angle: from just in front of the heads (the skin
+        # between the heads and the toe sulcus bends with the toes)
+        seg = (X - (heads[4][0] + 0.025 * L)) * nrm[0] + (Y - heads[4][1]) * nrm[1]
+        self.toe_segment = M & (seg > 0)
         ff_back = (X - (heads[4][0] - 0.06 * L)) * nrm[0] + (Y - heads[4][1]) * nrm[1]
         self.forefoot = M & (ff_back > 0) & ~self.toe
         self.hind = M & (sN < 0.3)
@@ -262,11 +267,11 @@ class Foot:
         z += A * arch
         z += rng.uniform(0.5e-3, 2.5e-3) * np.exp(-(((sN - 0.45) / 0.1) ** 2))
         # forefoot: heads prominent, transverse arch between them slightly raised
-        P = rng.uniform(1e-3, 2.5e-3)
+        P = rng.uniform(0.5e-3, 1.5e-3)
         ff = np.exp(-(((sN - 0.5 * (heads[0][0] + heads[4][0]) / L) / 0.08) ** 2))
-        z += 1.5e-3 * ff
+        z += 1.0e-3 * ff
         for j, hd in enumerate(heads):
-            z -= (P + 1.5e-3) * np.exp(-((X - hd[0]) ** 2 + (Y - hd[1]) ** 2) / (2 * 0.007**2))
+            z -= (P + 1.0e-3) * np.exp(-((X - hd[0]) ** 2 + (Y - hd[1]) ** 2) / (2 * 0.007**2))
         # toes: lifted everywhere in front of the crease except five pads
         lanes = [(0.68, 1.05, 0.011), (0.51, 0.68, 0.0065), (0.35, 0.51, 0.006), (0.19, 0.35, 0.0055), (-0.05, 0.19, 0.005)]
         pads = []
@@ -283,7 +288,9 @@ class Foot:
         for (px, py, r) in pads:
             d2 = ((X - px) ** 2 + (Y - py) ** 2) / r**2
             near = np.maximum(near, np.exp(-(d2**2)))
-        z += np.where(self.toe, lift * (1 - near), 0.0)
+        # the pads' bottoms sit 0.5-2.5 mm above the heads' (the toes load at push-off)
+        pad_level = -(P + 1.0e-3) + rng.uniform(0.5e-3, 2.5e-3)
+        z += np.where(self.toe, lift * (1 - near) + pad_level * near, 0.0)
         z += np.where(self.toe, 1.5e-3 * smoothstep(1 - ahead / 0.008), 0.0)  # the crease
         # random smooth relief: a few Gaussian bumps
         nb = rng.integers(4, 8)
@@ -325,7 +332,7 @@ class Foot:
             edge_roll_m=E,
             arch_height_m=A,
             arch_centre_fraction=s_a,
-            head_prominence_m=P + 1.5e-3,
+            head_prominence_m=P + 1.0e-3,
             toe_lift_m=lift,
             random_relief_amplitude_m=amp,
             random_relief_bumps=int(nb),
@@ -387,8 +394,8 @@ class Trial:
         self.foot = Foot(rng, source, side, L, W)
         f = self.foot
         # tissue
-        self.k0 = rng.uniform(3.5e7, 6.0e7)
-        self.b = rng.uniform(1.0, 2.0)
+        self.k0 = rng.uniform(2.5e7, 4.5e7)
+        self.b = rng.uniform(1.5, 2.5)
         self.coupling = rng.uniform(0.0015, 0.003)
         k = np.full(f.X.shape, self.k0)
         # effects (parameters in stancelab's terms)
@@ -451,7 +458,7 @@ class Trial:
         if mtp != 0.0:
             R = rot_axis(f.hinge_axis, -mtp)  # dorsiflexion lifts the toes
             T = (P - f.hinge_point) @ R.T + f.hinge_point
-            P = np.where(f.toe[..., None], T, P)
+            P = np.where(f.toe_segment[..., None], T, P)
         if offset and "geometry-offset" in self.effects:
             g = self.effects["geometry-offset"]
             P = P @ rz(g["yaw_rad"]).T + np.array([g["x_m"], g["y_m"], 0.0])
@@ -470,11 +477,14 @@ class Trial:
     def world(self, P, R, t, zc):
         return P @ R.T + t + np.array([0, 0, zc])
 
-    def run(self):
+    def run(self, max_frames=None):
+        """Simulates the stance (the first `max_frames` frames only, when given: for tests)."""
         kin = walk_kinematics()
         f = self.foot
         n_st = int(np.floor((kin["t1"] - kin["t0"]) * RATE_HZ))
         n = n_st + 2 * PAD_FRAMES
+        if max_frames is not None:
+            n = min(n, max_frames)
         times = np.arange(n) / RATE_HZ
         t_real = kin["t0"] + (np.arange(n) - PAD_FRAMES) / RATE_HZ
         fz = np.interp(t_real, kin["grf_t"], kin["grf_fy"]) * self.mass / SUBJECT_MASS_KG
