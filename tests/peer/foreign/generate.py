@@ -621,8 +621,9 @@ class Trial:
             if peak <= 0:
                 continue
             sd[i] = self.noise_frac * peak
-            active = dilate(fr > 0, 1)
-            fr += np.where(active, nrng.normal(0.0, sd[i], fr.shape), 0.0)
+            # noise on the loaded cells: an unloaded sensel gives no signal (a plate reads 0 off
+            # the foot), so the footprint is not widened by noise
+            fr += np.where(fr > 0, nrng.normal(0.0, sd[i], fr.shape), 0.0)
         if "sensor-saturation" in self.effects:
             e = self.effects["sensor-saturation"]
             ceiling = e["ceiling_fraction_of_peak"] * clean.max()
