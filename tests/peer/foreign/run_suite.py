@@ -63,7 +63,9 @@ def fmt_truth(effects):
         for k, v in ps.items():
             if k == "ceiling_fraction_of_peak":
                 continue
-            if k.endswith("_rad"):
+            if k == "dissipation_s_per_m":
+                vals.append(f"c={v:.2f} s/m")
+            elif k.endswith("_rad"):
                 vals.append(f"{k[:-4]}={math.degrees(v):.1f} deg")
             elif k.endswith("_m"):
                 vals.append(f"{k[:-2]}={v * 1e3:.1f} mm")
@@ -119,6 +121,18 @@ def main():
         t1 = time.time()
         cmp_ = run([a.cli, "compare", stlb, "--json"], os.path.join(d, "compare.json"))
         row["compare_ok"] = cmp_.returncode == 0
+        if row["compare_ok"]:
+            c = json.loads(cmp_.stdout)
+            notes = " ".join(c.get("notes", []))
+            row["side_read"] = "left" if "left foot" in notes else ("right" if "right foot" in notes else "?")
+            row["length_mm"] = c["comparison"].get("foot_length_mm")
+            row["width_mm"] = c["comparison"].get("foot_width_mm")
+            row["registration"] = c.get("registration")
+            row["drive"] = c.get("drive")
+        row["side"] = truth["foot"]["side"]
+        row["source"] = truth["foot"]["source"]
+        row["true_length_mm"] = truth["foot"]["outline_length_along_axis_m"] * 1e3
+        row["true_width_mm"] = truth["foot"]["width_m"] * 1e3
         dg = run([a.cli, "diagnose", stlb, "--json"], os.path.join(d, "diagnose.json"))
         row["cli_s"] = time.time() - t1
         if dg.returncode != 0:
@@ -227,6 +241,18 @@ def render(rows, a, total_s, work):
         est_s = (f"{est:.1f}" if est is not None else "-") + " / " + (f"{flo:.1f}" if flo is not None else "-")
         L.append(f"| {r['name']} | {fmt_truth(r['truth'])} | {', '.join(r['named']) or 'nothing'} | {r['param_errors']} | "
                  f"{r['base_rmse']:.1f} -> {r['final_rmse']:.1f} | {r['noise_sd_kpa']:.1f} | {r['final_rmse'] / r['noise_sd_kpa']:.1f}x | {est_s} |")
+    L.append("")
+    L.append("## Registration\n")
+    L.append("What stancelab's `compare` read from each trial (the files do not name the foot) against the truth: side, "
+             "foot length and width (stancelab's from the footprint; the generator's outline length along its axis and "
+             "its forefoot width scale), registration and drive.\n")
+    L.append("| trial | footprint source | side: read / true | length mm: read / true | width mm: read / true | registration, drive |")
+    L.append("|---|---|---|---|---|---|")
+    for r in rows:
+        if "length_mm" not in r:
+            continue
+        L.append(f"| {r['name']} | {r['source'].split(' ')[0]} | {r['side_read']} / {r['side']} | {r['length_mm']:.0f} / "
+                 f"{r['true_length_mm']:.0f} | {r['width_mm']:.0f} / {r['true_width_mm']:.0f} | {r['registration']}, {r['drive']} |")
     L.append("")
     gen = sum(r["gen_s"] for r in rows)
     cli = sum(r.get("cli_s", 0) for r in rows)
