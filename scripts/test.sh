@@ -65,7 +65,11 @@ stage_test_companion() {
   STANCELAB="$bin" STANCELAB_COMPANION_PYTHON="$COMPANION_VENV/bin/python" node --test tests/companion/
 }
 
-STAGES=(fmt clippy doc check-wasm32 test-native test-wasm build-wasm check-js test-node test-browser test-companion)
+# The foreign trial generator (tests/peer/foreign, numpy only): its unit tests. The suite that
+# runs the diagnosis on its trials is tests/peer/foreign/run_suite.sh (minutes; not in CI).
+stage_test_foreign() { "$COMPANION_VENV/bin/python" -m unittest discover -s tests/peer/foreign -p 'test_*.py'; }
+
+STAGES=(fmt clippy doc check-wasm32 test-native test-wasm build-wasm check-js test-node test-browser test-companion test-foreign)
 
 if [ "${1:-}" = --list ]; then
   printf '%s\n' "${STAGES[@]}"

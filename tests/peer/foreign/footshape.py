@@ -14,7 +14,11 @@ import os
 
 import numpy as np
 
-DATA = os.environ.get("STANCELAB_REAL_DATA", "/work/shared/data/real")
+# The real data beside the repository (../shared), as the Rust tests find it; STANCELAB_SHARED
+# names another shared/ folder and STANCELAB_REAL_DATA the data folder itself.
+_REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+_SHARED = os.environ.get("STANCELAB_SHARED", os.path.join(_REPO, "..", "shared"))
+DATA = os.environ.get("STANCELAB_REAL_DATA", os.path.join(_SHARED, "data", "real"))
 
 
 def _blur(img, sigma):

@@ -203,7 +203,7 @@ def render(rows, a, total_s, work):
         f" --seed-base {a.seed_base}" if a.seed_base != 100 else "") + (f" --report {a.report}" if a.report else "")
     L = []
     L.append("# Hidden-effect suite on the foreign generator\n")
-    L.append(f"Made by `{cmd}` (with `/tmp/fgvenv/bin/python`, numpy {__import__('numpy').__version__}, "
+    L.append(f"Made by `{cmd}` (with numpy {__import__('numpy').__version__}, "
              f"CLI `{os.path.relpath(a.cli, ROOT) if a.cli.startswith(ROOT) else a.cli}`) in {total_s / 60:.1f} min "
              f"on 2 shared cores. Trials: `tests/peer/foreign/generate.py` (README.md in this folder), "
              f"seeds {a.seed_base}-{a.seed_base + len(rows) - 1}; each imported with `stancelab import pressure.csv "
