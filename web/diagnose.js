@@ -1,4 +1,4 @@
-// The "Diagnose" panel (issue 5): runs the discrepancy workflow in a Web Worker with a
+// The "Diagnose" panel: runs the discrepancy workflow in a Web Worker with a
 // progress bar and cancel, then shows the named effects with their parameters and evidence,
 // every candidate's score, the residual maps before and after (simulated minus measured, kPa,
 // RdBu: red = simulation above measurement) and the seed 000 error table before and after.

@@ -3,12 +3,13 @@
 use stancelab_ankle::*;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let dir = std::env::args()
-        .nth(1)
-        .unwrap_or_else(|| "/work/shared/data/real/opensim_gait/geometry".into());
+    let dir = std::env::args().nth(1).map_or_else(
+        || stancelab_testdata::shared_path("data/real/opensim_gait/geometry"),
+        std::path::PathBuf::from,
+    );
     let gap = std::env::args().nth(2).and_then(|g| g.parse::<f64>().ok());
-    let talus = std::fs::read(format!("{dir}/r_talus.vtp"))?;
-    let tibia = std::fs::read(format!("{dir}/r_tibia.vtp"))?;
+    let talus = stancelab_testdata::read_path(&dir.join("r_talus.vtp"))?;
+    let tibia = stancelab_testdata::read_path(&dir.join("r_tibia.vtp"))?;
     let import = BoneImport {
         min_gap_m: gap.map(|g| g * 1e-3),
         axis: if std::env::args().nth(3).as_deref() == Some("joint") {

@@ -36,7 +36,8 @@ pub enum AnkleError {
     /// Springs reach the tibia but all are longer than the threshold.
     #[error(
         "the spring length threshold {threshold_mm} mm leaves no springs at stance point {point} \
-         (shortest spring {shortest_mm:.3} mm): raise --threshold-mm above the shortest spring"
+         (shortest spring {shortest_mm:.3} mm): raise the spring length threshold above the \
+         shortest spring"
     )]
     NoSprings {
         /// Stance point index (0-based).

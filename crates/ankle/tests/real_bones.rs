@@ -1,8 +1,6 @@
-//! Real bones (issue 6): the OpenSim talus and tibia of the shared data, cut to their articular
+//! Real bones: the OpenSim talus and tibia of the shared data, cut to their articular
 //! regions, placed by the Rajagopal ankle joint and refined ([`stancelab_ankle::bones`]), run
 //! through the default 65-point stance with EDEM and DEM.
-
-use std::path::PathBuf;
 
 use glam::DVec3;
 use stancelab_ankle::{
@@ -11,17 +9,9 @@ use stancelab_ankle::{
 };
 use stancelab_core::geometry::TriMesh;
 
+/// An OpenSim bone of the shared data, or `None` (the test skips) when it is missing.
 fn shared(name: &str) -> Option<Vec<u8>> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/real/opensim_gait/geometry")
-        .join(name);
-    match std::fs::read(&path) {
-        Ok(bytes) => Some(bytes),
-        Err(e) => {
-            eprintln!("skipping: {} not readable ({e})", path.display());
-            None
-        }
-    }
+    stancelab_testdata::read_shared(&format!("data/real/opensim_gait/geometry/{name}"))
 }
 
 fn bones() -> Option<(Vec<u8>, Vec<u8>)> {

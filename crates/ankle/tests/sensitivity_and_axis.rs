@@ -1,8 +1,6 @@
 //! Seed 002 sensitivity finding (threshold matters far more than ligament modulus) on a coarse
 //! grid, and the least-squares cylinder fit of the ankle axis (synthetic and the OpenSim talus).
 
-use std::path::PathBuf;
-
 use glam::{DQuat, DVec3};
 use stancelab_ankle::sensitivity::{sensitivity, SensitivityGrid, SensitivityRun};
 use stancelab_ankle::{default_stance, fit_cylinder, AnkleConfig, AnkleModel, ParametricAnkle};
@@ -140,9 +138,7 @@ fn opensim_talus_dome_gives_a_plausible_axis() {
     // Real bone: the OpenSim gait2354 talus (194 triangles, metres, y up). Its trochlear dome is
     // the triangles facing up in the upper part; the fitted radius must be anatomical (15-30 mm,
     // Modenese et al. 2018 report about 20 mm) and the axis roughly medio-lateral (z in OpenSim).
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/real/opensim_gait/geometry/r_talus.vtp");
-    let bytes = std::fs::read(&path).expect("shared data present");
+    let bytes = stancelab_testdata::shared_bytes("data/real/opensim_gait/geometry/r_talus.vtp");
     let talus =
         stancelab_meshio::read_mesh(&bytes, Some("r_talus.vtp"), stancelab_meshio::Units::Metres)
             .expect("talus is a valid closed mesh")

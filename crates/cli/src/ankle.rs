@@ -10,8 +10,9 @@ use clap::{Args, ValueEnum};
 use serde_json::{json, Value};
 use stancelab_ankle::sensitivity::{sensitivity, SensitivityGrid};
 use stancelab_ankle::{
-    default_stance, parse_curve_csv, parse_joint_reaction_sto, AnkleConfig, AnkleGeometry,
-    AnkleModel, BoneImport, ContactModel, ParametricAnkle, StancePoint, StanceSolution,
+    default_stance, parse_curve_csv, parse_joint_reaction_sto, AnkleConfig, AnkleError,
+    AnkleGeometry, AnkleModel, BoneImport, ContactModel, ParametricAnkle, StancePoint,
+    StanceSolution,
 };
 
 /// Contact model on the command line.
@@ -116,7 +117,7 @@ pub fn run(args: &AnkleArgs) -> Result<Value> {
     if args.bench {
         return bench(&model, &stance, &config);
     }
-    let solution = model.simulate(&stance, &config)?;
+    let solution = model.simulate(&stance, &config).map_err(with_flag_hint)?;
     let mut out = json!({
         "talar_triangles": model.bed.len(),
         "bones": bones,
@@ -135,6 +136,14 @@ pub fn run(args: &AnkleArgs) -> Result<Value> {
         out["sensitivity"] = serde_json::to_value(surface)?;
     }
     Ok(out)
+}
+
+/// Adds the command-line flag that fixes an ankle error, where there is one.
+fn with_flag_hint(e: AnkleError) -> anyhow::Error {
+    match e {
+        AnkleError::NoSprings { .. } => anyhow::anyhow!("{e} (--threshold-mm)"),
+        e => e.into(),
+    }
 }
 
 fn time_ms(mut f: impl FnMut() -> Result<()>, repeat: usize) -> Result<(f64, f64)> {

@@ -2,6 +2,9 @@
 //!
 //! Every subcommand prints JSON on standard output (SI units) and, on failure, one readable
 //! error on standard error with exit status 2.
+// The CLI is the front door for files: the libraries take and return bytes, and this crate
+// reads and writes them (clippy.toml forbids std::fs everywhere else).
+#![allow(clippy::disallowed_methods, clippy::disallowed_types)]
 
 mod ankle;
 mod bench;
@@ -63,7 +66,7 @@ enum Command {
     Ankle(ankle::AnkleArgs),
     /// Fit a trial's stiffness (and named effects) to its pressure maps; held-out error.
     Calibrate(calibrate::CalibrateArgs),
-    /// Find what the model is missing: calibrate, locate, name the effect, refit (issue 5).
+    /// Find what the model is missing: calibrate, locate, name the effect, refit.
     Diagnose(diagnose::DiagnoseArgs),
 }
 

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::Command;
 
 fn shared() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared")
+    stancelab_testdata::shared_dir()
 }
 
 fn ankle(args: &[&str]) -> (i32, String, String) {

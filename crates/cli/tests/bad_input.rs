@@ -1,11 +1,13 @@
 //! Bad input to the CLI: a clear error on standard error naming the file, line or element and
 //! the fix, exit status 2, never a panic.
+// The CLI's tests write the files the binary reads and read back what it writes.
+#![allow(clippy::disallowed_methods, clippy::disallowed_types)]
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+    stancelab_testdata::workspace_dir()
 }
 
 fn scratch(name: &str, contents: &[u8]) -> PathBuf {

@@ -1,5 +1,7 @@
 //! `stancelab calibrate` and `stancelab diagnose` on a synthetic trial written by
 //! `stancelab synth` (healthy default: k = 1e7 Pa/m, c = 1 s/m, 2 kPa noise).
+// The CLI's tests write the files the binary reads and read back what it writes.
+#![allow(clippy::disallowed_methods, clippy::disallowed_types)]
 
 use std::path::PathBuf;
 use std::process::Command;

@@ -1,6 +1,8 @@
 //! stancelab's linear law against OpenSim 4.6's ElasticFoundationForce on the same closed mesh
 //! and poses. The reference numbers were made by tests/peer/opensim/make_golden.py (see the
 //! README there); this test runs the CLI exactly as a user would.
+// The CLI's tests write the files the binary reads and read back what it writes.
+#![allow(clippy::disallowed_methods, clippy::disallowed_types)]
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -8,7 +10,7 @@ use std::process::Command;
 use serde_json::Value;
 
 fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+    stancelab_testdata::workspace_dir()
 }
 
 fn golden() -> Value {

@@ -31,11 +31,11 @@ mod maps;
 mod markers;
 mod masks;
 mod metrics;
+mod rank_tests;
 pub mod regional;
 mod registration;
 mod stance;
 mod study;
-mod study_tests;
 
 pub use error::CompareError;
 pub use foot_frame::{FootDimensions, FootFrame};
@@ -53,6 +53,10 @@ pub use metrics::{
     AreaSeries, AreaStanceMetrics, CompareOptions, Comparison, CopPathError, InstantAreaMetrics,
     StanceComparison,
 };
+pub use rank_tests::{
+    study_tests, ErrorQuantity, RankSumTest, SignedRankTest, StudyTests, TestOutcome,
+    SIGNIFICANCE_LEVEL,
+};
 pub use regional::{area_force_series_n, CONTACT_THRESHOLD_PA};
 pub use registration::{
     register_from_footprint, side_from_outline, FootprintRegistration,
@@ -63,8 +67,4 @@ pub use stance::{detect_stances, StanceInterval, StanceThresholds};
 pub use stancelab_core::geometry::sole::FineRegion;
 pub use study::{
     error_boxes, AbsErrorSummary, CohortRecord, ErrorBox, FiveNumber, Table2, Table2Row,
-};
-pub use study_tests::{
-    study_tests, ErrorQuantity, RankSumTest, SignedRankTest, StudyTests, TestOutcome,
-    SIGNIFICANCE_LEVEL,
 };

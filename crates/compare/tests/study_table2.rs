@@ -1,8 +1,6 @@
 //! Cohort summaries: Table 2 of seed 000 from per-subject errors, the boxes of Figures 5-7, and the rank
 //! tests, on hand-made cohorts whose answers are known.
 
-use std::path::PathBuf;
-
 use stancelab_compare::{
     error_boxes, study_tests, Area, CohortRecord, ErrorQuantity, Instant, Subarea, Table2,
 };
@@ -96,9 +94,7 @@ fn small_cohort_gives_exact_mean_min_max() {
 
 /// `shared/reference/dem_plantar_table2_abs_peak_error.csv`.
 fn seed_table2() -> Vec<(String, String, Vec<f64>)> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/reference/dem_plantar_table2_abs_peak_error.csv");
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let text = stancelab_testdata::shared_text("reference/dem_plantar_table2_abs_peak_error.csv");
     text.lines()
         .filter(|l| !l.starts_with('#') && !l.starts_with("area"))
         .map(|l| {

@@ -8,11 +8,7 @@ const PITCH_M: f64 = 0.005;
 
 /// Reads a template: 63 lines of 27 comma-separated integers, no header.
 fn template(name: &str) -> (Vec<f64>, usize, usize) {
-    let path = format!(
-        "{}/../../../shared/data/real/mun104_emed_template/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let text = stancelab_testdata::shared_text(&format!("data/real/mun104_emed_template/{name}"));
     let rows: Vec<Vec<f64>> = text
         .lines()
         .filter(|l| !l.trim().is_empty())

@@ -116,6 +116,8 @@ fn main() {
         );
         outcomes.push(o);
         if let Some(path) = &partial {
+            // SUITE_PARTIAL names a file to rewrite after each case of a long run.
+            #[allow(clippy::disallowed_methods)]
             let _ = std::fs::write(path, report(&outcomes, cases.len()));
         }
     }
@@ -126,6 +128,8 @@ fn main() {
     print!("{}", speed(&options));
 }
 
+// Examples are exempt from the 120-line limit of crates/*/src: this one is a report template.
+#[allow(clippy::too_many_lines)]
 fn report(outcomes: &[suite::Outcome], planned: usize) -> String {
     use std::fmt::Write;
     let mut out = String::new();

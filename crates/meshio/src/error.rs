@@ -1,4 +1,5 @@
-//! Typed errors of the mesh readers. Each message names the file and says how to fix it.
+//! Typed errors of the mesh readers. Each message names the file, says what was wrong and which
+//! setting or value would be right; front ends add their own control names.
 
 use std::fmt;
 
@@ -36,6 +37,28 @@ impl fmt::Display for SourceElement {
             Self::FaceOnLine(line) => write!(f, "the OBJ face on line {line}"),
             Self::Cell(i) => write!(f, "VTK cell {i} (counted from 0)"),
         }
+    }
+}
+
+/// The unit that would make an implausibly sized mesh plausible, and the size it would then
+/// have.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UnitAlternative {
+    /// The mesh's units, probably.
+    pub unit: LengthUnit,
+    /// Largest bounding-box side in metres when read in [`UnitAlternative::unit`].
+    pub extent_m: f64,
+}
+
+impl fmt::Display for UnitAlternative {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "the mesh's units are probably {} ({}; it would then be {} m across)",
+            self.unit.name(),
+            self.unit.symbol(),
+            self.extent_m
+        )
     }
 }
 
@@ -119,13 +142,13 @@ pub enum MeshIoErrorKind {
         limit: u64,
     },
     /// Automatic unit detection could not decide.
-    #[error("cannot tell the length unit: the mesh is {extent} file units across, which fits neither a foot or bone in metres ({m_lo}-{m_hi}) nor in millimetres ({mm_lo}-{mm_hi}); pass --units m or --units mm", m_lo = crate::units::AUTO_METRES.0, m_hi = crate::units::AUTO_METRES.1, mm_lo = crate::units::AUTO_MILLIMETRES.0, mm_hi = crate::units::AUTO_MILLIMETRES.1)]
+    #[error("cannot tell the length unit: the mesh is {extent} file units across, which fits neither a foot or bone in metres ({m_lo}-{m_hi}) nor in millimetres ({mm_lo}-{mm_hi}); give the mesh's units (metres or millimetres)", m_lo = crate::units::AUTO_METRES.0, m_hi = crate::units::AUTO_METRES.1, mm_lo = crate::units::AUTO_MILLIMETRES.0, mm_hi = crate::units::AUTO_MILLIMETRES.1)]
     UnitsUndetermined {
         /// Largest bounding-box side in file units.
         extent: f64,
     },
     /// The unit given (or declared in the file) makes the mesh implausibly large or small.
-    #[error("read as {unit} ({why}) the mesh is {extent_m} m across, outside the plausible {lo_m}-{hi_m} m for a foot or bone; {fix}", unit = unit.name(), lo_m = crate::units::PLAUSIBLE_EXTENT_M.0, hi_m = crate::units::PLAUSIBLE_EXTENT_M.1)]
+    #[error("read as {unit} ({why}) the mesh is {extent_m} m across, outside the plausible {lo_m}-{hi_m} m for a foot or bone; {}", alternative.map_or_else(|| "neither metres nor millimetres gives a plausible size; check the file".to_owned(), |a| a.to_string()), unit = unit.name(), lo_m = crate::units::PLAUSIBLE_EXTENT_M.0, hi_m = crate::units::PLAUSIBLE_EXTENT_M.1)]
     UnitsImplausible {
         /// The unit used.
         unit: LengthUnit,
@@ -133,11 +156,11 @@ pub enum MeshIoErrorKind {
         why: &'static str,
         /// Largest bounding-box side in metres under that unit.
         extent_m: f64,
-        /// What to do instead, e.g. "pass --units mm (it would then be 0.27 m across)".
-        fix: String,
+        /// The other unit when it gives a plausible size; `None` when neither does.
+        alternative: Option<UnitAlternative>,
     },
     /// A zero-area triangle, with the element it came from.
-    #[error("triangle {triangle} (from {element}) is degenerate (area {area_m2:e} m2); remove it from the file or import with drop_degenerate (--drop-degenerate)")]
+    #[error("triangle {triangle} (from {element}) is degenerate (area {area_m2:e} m2); remove it from the file or drop degenerate triangles on import")]
     Degenerate {
         /// Triangle index after triangulation.
         triangle: usize,

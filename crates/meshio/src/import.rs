@@ -116,7 +116,7 @@ pub fn detect_format(bytes: &[u8], name: Option<&str>) -> Option<MeshFormat> {
 /// assert!((m.mesh.total_area() - 0.016).abs() < 1e-15); // m2
 /// // The same file read as metres is a 200 m plate: refused, with the fix.
 /// let err = read_mesh(obj, Some("plate.obj"), Units::Metres).unwrap_err();
-/// assert!(err.to_string().contains("pass --units mm"));
+/// assert!(err.to_string().contains("the mesh's units are probably millimetres (mm;"));
 /// # Ok::<(), stancelab_meshio::MeshIoError>(())
 /// ```
 ///

@@ -12,7 +12,7 @@
 //!   manifold check means something;
 //! - the unit is given, declared by the file (`# units: mm`), or detected from the extent
 //!   (a foot or bone is 0.01-0.5 m across; 10-500 file units means millimetres), and a given
-//!   unit that makes the mesh implausible (a 270 m foot) is an error that says `--units mm`;
+//!   unit that makes the mesh implausible (a 270 m foot) is an error that names the unit that fits;
 //! - every error names the file and the line, facet, face or cell.
 //!
 //! [`write_stl_binary`], [`write_stl_ascii`] and [`write_obj`] write meshes for the CLI and for
@@ -43,7 +43,7 @@ pub mod vtp;
 mod vtp_data;
 mod weld;
 
-pub use error::{MeshIoError, MeshIoErrorKind, SourceElement};
+pub use error::{MeshIoError, MeshIoErrorKind, SourceElement, UnitAlternative};
 pub use import::{detect_format, read_mesh, read_mesh_with, ImportedMesh, MeshFormat, ReadOptions};
 pub use obj::write_obj;
 pub use poses::{read_poses, PoseError, PoseRow, Poses};

@@ -5,7 +5,7 @@
 //! a contact simulation would happily run, so the unit is checked against the size of what this
 //! project meshes (feet, shoes and bones: 0.01-0.5 m across).
 
-use crate::error::MeshIoErrorKind;
+use crate::error::{MeshIoErrorKind, UnitAlternative};
 
 /// Which unit the caller wants the file read in.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -47,12 +47,12 @@ impl LengthUnit {
         }
     }
 
-    /// The command-line flag that selects this unit.
+    /// The unit's symbol: "m" or "mm".
     #[must_use]
-    pub fn flag(self) -> &'static str {
+    pub fn symbol(self) -> &'static str {
         match self {
-            Self::Metres => "--units m",
-            Self::Millimetres => "--units mm",
+            Self::Metres => "m",
+            Self::Millimetres => "mm",
         }
     }
 }
@@ -90,7 +90,7 @@ fn within(x: f64, (lo, hi): (f64, f64)) -> bool {
 /// # Errors
 /// [`MeshIoErrorKind::UnitsUndetermined`] when auto detection cannot decide;
 /// [`MeshIoErrorKind::UnitsImplausible`] when a given or declared unit makes the mesh smaller
-/// than 1 mm or larger than 3 m, with the flag that would fix it.
+/// than 1 mm or larger than 3 m, with the other unit when that one fits.
 pub fn decide(
     requested: Units,
     declared: Option<LengthUnit>,
@@ -122,19 +122,15 @@ pub fn decide(
         LengthUnit::Millimetres => LengthUnit::Metres,
     };
     let other_m = extent * other.metres_per_unit();
-    let fix = if within(other_m, PLAUSIBLE_EXTENT_M) {
-        format!(
-            "pass {} (it would then be {other_m} m across)",
-            other.flag()
-        )
-    } else {
-        "neither metres nor millimetres gives a plausible size; check the file".to_owned()
-    };
+    let alternative = within(other_m, PLAUSIBLE_EXTENT_M).then_some(UnitAlternative {
+        unit: other,
+        extent_m: other_m,
+    });
     Err(MeshIoErrorKind::UnitsImplausible {
         unit,
         why,
         extent_m,
-        fix,
+        alternative,
     })
 }
 

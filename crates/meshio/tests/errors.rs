@@ -187,7 +187,7 @@ fn degenerate_triangles_are_named_or_dropped() {
             area_m2: 0.0
         }
     );
-    assert_eq!(msg, "deg.obj: triangle 1 (from the OBJ face on line 6) is degenerate (area 0e0 m2); remove it from the file or import with drop_degenerate (--drop-degenerate)");
+    assert_eq!(msg, "deg.obj: triangle 1 (from the OBJ face on line 6) is degenerate (area 0e0 m2); remove it from the file or drop degenerate triangles on import");
     let options = ReadOptions {
         name: Some("deg.obj"),
         units: Units::Metres,

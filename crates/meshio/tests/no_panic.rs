@@ -7,7 +7,7 @@ mod support;
 use stancelab_meshio::{
     read_mesh, read_poses, write_obj, write_stl_ascii, write_stl_binary, Units,
 };
-use support::{geometry, write_legacy_vtk, write_vtp, Encoding, Rng, VtpStyle};
+use support::{geometry, peer, write_legacy_vtk, write_vtp, Encoding, Rng, VtpStyle};
 
 const HINTS: [Option<&str>; 5] = [
     None,
@@ -23,14 +23,6 @@ fn rounds(default: usize) -> usize {
         .ok()
         .and_then(|r| r.parse().ok())
         .unwrap_or(default)
-}
-
-/// A file written by VTK itself (tests/data/vtk_peer).
-fn peer(name: &str) -> Vec<u8> {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data/vtk_peer")
-        .join(name);
-    std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 fn corpus() -> Vec<Vec<u8>> {

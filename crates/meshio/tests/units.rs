@@ -62,7 +62,7 @@ fn explicit_metres_on_a_mm_mesh_is_an_error_naming_file_extent_and_fix() {
         "{msg}"
     );
     assert!(
-        msg.contains("pass --units mm (it would then be 0.1936"),
+        msg.contains("the mesh's units are probably millimetres (mm; it would then be 0.1936"),
         "{msg}"
     );
     // Given correctly, it reads.
@@ -85,7 +85,9 @@ fn explicit_mm_on_a_metres_mesh_is_an_error_suggesting_metres() {
         "{msg}"
     );
     assert!(
-        msg.contains("pass --units m (it would then be 0.193617 m across)"),
+        msg.contains(
+            "the mesh's units are probably metres (m; it would then be 0.193617 m across)"
+        ),
         "{msg}"
     );
 }
@@ -100,7 +102,8 @@ fn auto_refuses_an_extent_that_fits_neither_unit() {
     };
     assert!((extent - 2.0).abs() < 1e-12);
     assert!(
-        err.to_string().ends_with("pass --units m or --units mm"),
+        err.to_string()
+            .ends_with("give the mesh's units (metres or millimetres)"),
         "{err}"
     );
     // Explicitly given, 2 m is within the plausible 1 mm - 3 m and is accepted.

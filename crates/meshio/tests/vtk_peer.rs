@@ -3,18 +3,9 @@
 
 mod support;
 
-use std::path::PathBuf;
-
 use stancelab_core::geometry::TriMesh;
 use stancelab_meshio::{read_mesh, MeshFormat, MeshIoErrorKind, Units};
-use support::geometry;
-
-fn peer(name: &str) -> Vec<u8> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data/vtk_peer")
-        .join(name);
-    std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
+use support::{geometry, peer};
 
 fn original(name: &str) -> TriMesh {
     read_mesh(&geometry(name), Some(name), Units::Metres)

@@ -60,7 +60,7 @@ fn the_truth_model_reproduces_the_measured_maps() {
     );
 
     // Seed 000 metrics: the same law on the same loads reproduces the whole-foot peaks within
-    // the sensor's noise (see crates/cli/tests/issue3_compare.rs for the 2 % budget).
+    // the sensor's noise (see crates/cli/tests/compare_and_study.rs for the 2 % budget).
     let cmp = prepared.compare(&sim).unwrap();
     let worst = cmp
         .instants
@@ -176,13 +176,12 @@ fn the_drive_can_be_chosen() {
 /// foot its insole outline shows, and says so in its notes.
 #[test]
 fn an_unnamed_side_comes_from_the_insole_outline() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/real/tekscan_fscan_footpress");
     for (name, side) in [
         ("FrasP01L.asf", stancelab_core::geometry::Side::Left),
         ("FrasP01R.asf", stancelab_core::geometry::Side::Right),
     ] {
-        let bytes = std::fs::read(dir.join(name)).expect("shared/ beside the repository");
+        let bytes =
+            stancelab_testdata::shared_bytes(&format!("data/real/tekscan_fscan_footpress/{name}"));
         let trial = stancelab_trial::import_pressure(&bytes, name, &Default::default()).unwrap();
         assert!(trial.subject.is_none() && trial.pressure[0].foot.is_none());
         let p = prepare(&trial, &PrepareOptions::default()).unwrap();

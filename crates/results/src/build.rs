@@ -3,7 +3,7 @@
 use stancelab_compare::{MapSeries, StanceInstants};
 use stancelab_core::geometry::SoleMesh;
 use stancelab_core::raster::SensorGrid;
-use stancelab_core::solve::{LoadFrame, StanceResult};
+use stancelab_core::solve::{ElementSeries, LoadFrame, StanceResult};
 use stancelab_core::Pose;
 
 use crate::document::{
@@ -113,11 +113,37 @@ fn nearest(times: &[f64], t: f64) -> usize {
 pub fn build_document(input: &ResultsInput<'_>) -> Result<ResultsDocument, ResultsError> {
     let sole = sole_section(input.sole)?;
     let triangles = sole.triangle_segment.len();
-    let result = input.result;
-    let series = result
+    let series = input
+        .result
         .elements
         .as_ref()
         .ok_or(ResultsError::NoElementSeries)?;
+    check_counts(input, series, triangles)?;
+    let simulation = simulation_section(input, series, triangles)?;
+    let maps = maps_section(input)?;
+    let instants = instants(input, &simulation);
+    Ok(ResultsDocument {
+        format: FORMAT.to_owned(),
+        version: VERSION,
+        units: Units::default(),
+        trial: input.trial.clone(),
+        model: input.model.clone(),
+        sole,
+        simulation,
+        maps,
+        instants,
+        ankle: None,
+    })
+}
+
+/// The element, frame, load and map counts agree, the maps share one grid and the stance lies
+/// within the measured frames.
+fn check_counts(
+    input: &ResultsInput<'_>,
+    series: &ElementSeries,
+    triangles: usize,
+) -> Result<(), ResultsError> {
+    let result = input.result;
     let frames = result.t_s.len();
     length("simulated element count", series.n_elements, triangles)?;
     length("simulated frame summaries", result.frames.len(), frames)?;
@@ -146,7 +172,19 @@ pub fn build_document(input: &ResultsInput<'_>) -> Result<ResultsDocument, Resul
             frames: measured.frame_count(),
         });
     }
+    Ok(())
+}
 
+/// The simulation frames within the stance (at most `max_frames`): poses, element pressures
+/// and the simulated and measured force tracks.
+fn simulation_section(
+    input: &ResultsInput<'_>,
+    series: &ElementSeries,
+    triangles: usize,
+) -> Result<SimulationSection, ResultsError> {
+    let result = input.result;
+    let frames = result.t_s.len();
+    let stance = input.trial.stance;
     let picked = frames_in_span(&result.t_s, stance.start_s, stance.end_s, input.max_frames);
     let hinge = input.sole.hinge();
     let mut poses = Vec::with_capacity(picked.len());
@@ -168,7 +206,7 @@ pub fn build_document(input: &ResultsInput<'_>) -> Result<ResultsDocument, Resul
         .collect();
     let summaries = picked.iter().filter_map(|&k| result.frames.get(k));
     let loads = picked.iter().filter_map(|&k| input.loads.get(k));
-    let simulation = SimulationSection {
+    Ok(SimulationSection {
         poses: PoseTracks {
             foot: track(poses.iter().map(|(p, _)| p.foot)),
             toes: track(poses.iter().map(|(p, _)| p.toes)),
@@ -189,8 +227,13 @@ pub fn build_document(input: &ResultsInput<'_>) -> Result<ResultsDocument, Resul
                 .collect(),
         },
         times_s,
-    };
+    })
+}
 
+/// The measured and simulated maps of the stance's frames on the measured grid.
+fn maps_section(input: &ResultsInput<'_>) -> Result<MapsSection, ResultsError> {
+    let (measured, simulated) = (input.measured, input.simulated);
+    let stance = input.trial.stance;
     let map_frames = stance.first..stance.end;
     let frame = |maps: &MapSeries, f: usize| -> Result<Vec<f64>, ResultsError> {
         maps.frame(f)
@@ -225,11 +268,16 @@ pub fn build_document(input: &ResultsInput<'_>) -> Result<ResultsDocument, Resul
         measured.cells(),
         input.grid.rows * input.grid.cols,
     )?;
+    Ok(maps)
+}
 
-    let instants = InstantEntry::names(input.instants)
+/// The stance instants with their map frame and nearest simulation frame.
+fn instants(input: &ResultsInput<'_>, simulation: &SimulationSection) -> Vec<InstantEntry> {
+    let stance = input.trial.stance;
+    InstantEntry::names(input.instants)
         .into_iter()
         .map(|(name, sample)| {
-            let t_s = measured.time_s(sample);
+            let t_s = input.measured.time_s(sample);
             InstantEntry {
                 name: name.to_owned(),
                 t_s,
@@ -237,18 +285,5 @@ pub fn build_document(input: &ResultsInput<'_>) -> Result<ResultsDocument, Resul
                 simulation_frame: nearest(&simulation.times_s, t_s),
             }
         })
-        .collect();
-
-    Ok(ResultsDocument {
-        format: FORMAT.to_owned(),
-        version: VERSION,
-        units: Units::default(),
-        trial: input.trial.clone(),
-        model: input.model.clone(),
-        sole,
-        simulation,
-        maps,
-        instants,
-        ankle: None,
-    })
+        .collect()
 }

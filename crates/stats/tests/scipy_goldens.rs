@@ -24,11 +24,7 @@ const SCIPY_ABS_COUNTED: f64 = 1e-15;
 const Z_ABS: f64 = 1e-12;
 
 fn goldens() -> Value {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/peer/scipy/goldens.json"
-    );
-    let text = std::fs::read_to_string(path).expect("goldens.json is committed beside its script");
+    let text = stancelab_testdata::repo_text("tests/peer/scipy/goldens.json");
     serde_json::from_str(&text).expect("goldens.json is valid JSON")
 }
 

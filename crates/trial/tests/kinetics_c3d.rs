@@ -4,11 +4,7 @@
 use stancelab_trial::kinetics::{read_c3d, C3dTrial, ForcePlate, KineticsError, UNLOADED_BELOW_N};
 
 fn real(name: &str) -> Vec<u8> {
-    let path = format!(
-        "{}/../../../shared/data/real/c3d_org_samples/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+    stancelab_testdata::shared_bytes(&format!("data/real/c3d_org_samples/{name}"))
 }
 
 fn amass() -> C3dTrial {

@@ -6,11 +6,7 @@ use stancelab_trial::kinetics::{
 };
 
 fn real(path: &str) -> Vec<u8> {
-    let path = format!(
-        "{}/../../../shared/data/real/{path}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+    stancelab_testdata::shared_bytes(&format!("data/real/{path}"))
 }
 
 /// A small deterministic generator (xorshift64*), so failures reproduce.

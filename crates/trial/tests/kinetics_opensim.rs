@@ -6,11 +6,7 @@ use stancelab_trial::kinetics::{
 };
 
 fn real(name: &str) -> Vec<u8> {
-    let path = format!(
-        "{}/../../../shared/data/real/opensim_gait/gait2354_subject01/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+    stancelab_testdata::shared_bytes(&format!("data/real/opensim_gait/gait2354_subject01/{name}"))
 }
 
 fn plates() -> Vec<ForcePlate> {

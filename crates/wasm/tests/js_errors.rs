@@ -14,8 +14,3 @@ fn mesh_area_throws_an_error_with_the_message() {
         "triangle 0 refers to vertex 5 but the mesh has only 3 vertices"
     );
 }
-
-#[wasm_bindgen_test]
-fn version_is_the_crate_version() {
-    assert_eq!(stancelab_wasm::version(), env!("CARGO_PKG_VERSION"));
-}

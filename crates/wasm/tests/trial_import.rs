@@ -4,16 +4,11 @@
 //! (tests/node/trial_errors.test.mjs) runs the same truncations through the wasm build.
 #![cfg(not(target_arch = "wasm32"))]
 
-use std::path::PathBuf;
-
 use stancelab_pipeline::{ModelConfig, PrepareOptions};
 use stancelab_wasm::{SessionCore, Trial, TrialLoadError, TrialOptions};
 
 fn shared(path: &str) -> (Vec<u8>, String) {
-    let file = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/real")
-        .join(path);
-    let bytes = std::fs::read(&file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+    let bytes = stancelab_testdata::shared_bytes(&format!("data/real/{path}"));
     (bytes, path.rsplit('/').next().unwrap_or(path).to_owned())
 }
 

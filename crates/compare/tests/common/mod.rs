@@ -2,8 +2,6 @@
 //! the real data files beside the repository.
 #![allow(dead_code)] // each test binary uses a different subset
 
-use std::path::PathBuf;
-
 use glam::DVec2;
 use stancelab_compare::{FloorLandmarks, FootDimensions, FootFrame, MapSeries};
 use stancelab_core::gait::WalkingStance;
@@ -16,10 +14,7 @@ use stancelab_core::solve::{simulate_load_driven, LoadDrivenOptions};
 
 /// `shared/data/real/<relative>` (see SOURCES.md there).
 pub fn real_data(relative: &str) -> Vec<u8> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/real")
-        .join(relative);
-    std::fs::read(&path).unwrap_or_else(|error| panic!("cannot read {}: {error}", path.display()))
+    stancelab_testdata::shared_bytes(&format!("data/real/{relative}"))
 }
 
 /// Map pitch, m (an EMED plate's 5 mm).

@@ -2,18 +2,18 @@
 //! encoding the reader supports (so each decoder is checked against the ASCII reading).
 #![allow(dead_code)] // each test crate uses part of this module
 
-use std::path::PathBuf;
-
 use base64::Engine;
 use glam::DVec3;
 use stancelab_core::geometry::TriMesh;
 
 /// Bytes of one of the OpenSim bone files in shared/data/real/opensim_gait/geometry.
 pub fn geometry(name: &str) -> Vec<u8> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/real/opensim_gait/geometry")
-        .join(name);
-    std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    stancelab_testdata::shared_bytes(&format!("data/real/opensim_gait/geometry/{name}"))
+}
+
+/// A file written by VTK itself (committed in tests/data/vtk_peer).
+pub fn peer(name: &str) -> Vec<u8> {
+    stancelab_testdata::repo_bytes(&format!("crates/meshio/tests/data/vtk_peer/{name}"))
 }
 
 /// A closed octahedron of half-diagonal `r` (outward winding), 6 vertices and 8 triangles.

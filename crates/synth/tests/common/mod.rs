@@ -16,11 +16,7 @@ pub fn ideal_model() -> TruthModel {
 /// Reads seed 000 Table 1 from the shared reference CSV: (quantity, hs_mean, hs_sd, dns_mean,
 /// dns_sd).
 pub fn table1() -> Vec<(String, [f64; 4])> {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/reference/dem_plantar_table1.csv"
-    );
-    let text = std::fs::read_to_string(path).expect("shared/reference beside the repository");
+    let text = stancelab_testdata::shared_text("reference/dem_plantar_table1.csv");
     text.lines()
         .filter(|l| !l.starts_with('#') && !l.starts_with("quantity"))
         .map(|l| {

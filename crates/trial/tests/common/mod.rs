@@ -1,24 +1,16 @@
 //! Helpers shared by the integration tests: the real data files of ../shared and small builders.
 #![allow(dead_code)] // each test binary uses a different subset
 
-use std::path::PathBuf;
-
 use stancelab_trial::{AnteriorDirection, GridPlacement, MeasuredPressure, SensorLayout};
 
 /// `shared/data/real/<relative>`, beside the repository (see SOURCES.md there).
 pub fn real_data(relative: &str) -> Vec<u8> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/real")
-        .join(relative);
-    std::fs::read(&path).unwrap_or_else(|error| panic!("cannot read {}: {error}", path.display()))
+    stancelab_testdata::shared_bytes(&format!("data/real/{relative}"))
 }
 
 /// A file in tests/fixtures.
 pub fn fixture(name: &str) -> Vec<u8> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/fixtures")
-        .join(name);
-    std::fs::read(&path).unwrap_or_else(|error| panic!("cannot read {}: {error}", path.display()))
+    stancelab_testdata::repo_bytes(&format!("crates/trial/tests/fixtures/{name}"))
 }
 
 pub const FSCAN_LEFT: &str = "tekscan_fscan_footpress/FrasP01L.asf";

@@ -41,14 +41,96 @@ pub(super) struct Surface {
 #[derive(Debug)]
 pub(super) struct BuildFailure(pub &'static str);
 
+/// The rim of the sole: outline samples (the toes arc from one MTP cut crossing, then the foot
+/// arc from the other) and, per sample, the outward normal, the rounded edge's radius and
+/// height, and the inner point where the plantar patch ends.
+struct Rim {
+    /// Outline samples (plan, m).
+    outer: Vec<DVec2>,
+    /// Samples `0..toes_columns` belong to the toes.
+    toes_columns: usize,
+    /// Outward unit normal (plan) at each sample.
+    normals: Vec<DVec2>,
+    /// Rounded-edge radius (plan), m.
+    radii: Vec<f64>,
+    /// Rounded-edge height, m.
+    heights: Vec<f64>,
+    /// The plantar patch's boundary: each sample moved inwards by its radius.
+    inner: Vec<DVec2>,
+}
+
+/// The plantar patch: its points (inner ring first, then the cut, then the lattice), the
+/// chain of point indices along the MTP cut, and the cut's ends.
+struct Plantar {
+    /// Points (plan, m).
+    points: Vec<DVec2>,
+    /// Indices of the points along the cut, from one rim crossing to the other.
+    cut_chain: Vec<u32>,
+    /// The cut's ends on the inner ring.
+    cut: (DVec2, DVec2),
+}
+
+/// Vertices and triangles as they are assembled, before the final shift to the origin.
+struct Parts {
+    positions: Vec<DVec3>,
+    triangles: Vec<[u32; 3]>,
+    segment: Vec<Segment>,
+    rounded_edge: Vec<bool>,
+}
+
 /// Builds the right-foot sole for `anatomy` with base edge length `edge_m`.
 pub(super) fn build(anatomy: &Anatomy, edge_m: f64) -> Result<Surface, BuildFailure> {
     let outline = dense_outline(anatomy.length_m, anatomy.width_m);
+    let rim = rim(anatomy, &outline, edge_m)?;
+    let plantar = plantar_points(anatomy, &rim, edge_m);
+    let triangles = plantar_triangles(&plantar, &rim.inner)?;
+    let segment = plantar_segments(anatomy, &plantar, &triangles);
+    let mut parts = Parts {
+        rounded_edge: vec![false; triangles.len()],
+        positions: plantar
+            .points
+            .iter()
+            .map(|p| p.extend(anatomy.relief_m(*p)))
+            .collect(),
+        triangles,
+        segment,
+    };
+    add_rounded_edge(&rim, plantar.points.len(), edge_m, &mut parts);
+    // The lowest point at z = 0 and the rearmost at x = 0 exactly (outline samples lie on the
+    // dense outline, so within a fraction of a millimetre of its rearmost point already).
+    let Parts {
+        mut positions,
+        triangles,
+        segment,
+        rounded_edge,
+    } = parts;
+    let lowest = positions.iter().fold(f64::INFINITY, |m, p| m.min(p.z));
+    let rearmost = positions.iter().fold(f64::INFINITY, |m, p| m.min(p.x));
+    for p in &mut positions {
+        p.z -= lowest;
+        p.x -= rearmost;
+    }
+    let outline = outline
+        .iter()
+        .map(|p| DVec2::new(p.x - rearmost, p.y))
+        .collect();
+    Ok(Surface {
+        positions,
+        triangles,
+        segment,
+        rounded_edge,
+        outline,
+        x_shift_m: rearmost,
+    })
+}
+
+/// Samples the outline (graded by the anatomy's spacing) split at the MTP cut, with the
+/// rounded edge's shape at each sample.
+fn rim(anatomy: &Anatomy, outline: &[DVec2], edge_m: f64) -> Result<Rim, BuildFailure> {
     let spacing = |p: DVec2| anatomy.spacing_m(p, edge_m);
-    let [toes_arc, foot_arc] = split_at_line(&outline, anatomy.cut[0], anatomy.cut[1]).ok_or(
+    let [toes_arc, foot_arc] = split_at_line(outline, anatomy.cut[0], anatomy.cut[1]).ok_or(
         BuildFailure("the MTP cut line does not cross the outline twice"),
     )?;
-    // Outline samples: the toes arc from one cut crossing, then the foot arc from the other.
     let mut outer = resample(&toes_arc, spacing);
     let toes_columns = outer.len();
     outer.extend(resample(&foot_arc, spacing));
@@ -70,16 +152,29 @@ pub(super) fn build(anatomy: &Anatomy, edge_m: f64) -> Result<Surface, BuildFail
             ));
         }
     }
-    let (cut_a, cut_b) = (inner[0], inner[toes_columns]);
+    Ok(Rim {
+        outer,
+        toes_columns,
+        normals,
+        radii,
+        heights,
+        inner,
+    })
+}
 
-    // Plantar points: the inner ring, the cut, then a hexagonal lattice graded by `spacing`.
-    let mut plan: Vec<DVec2> = inner.clone();
+/// Plantar points: the inner ring, the cut, then a hexagonal lattice graded by the anatomy's
+/// spacing, kept clear of the ring and the cut.
+fn plantar_points(anatomy: &Anatomy, rim: &Rim, edge_m: f64) -> Plantar {
+    let spacing = |p: DVec2| anatomy.spacing_m(p, edge_m);
+    let inner = &rim.inner;
+    let (cut_a, cut_b) = (inner[0], inner[rim.toes_columns]);
+    let mut points: Vec<DVec2> = inner.clone();
     let cut_points = resample(&[cut_a, cut_b], spacing);
-    let cut_first = plan.len();
-    plan.extend(cut_points.iter().skip(1));
+    let cut_first = points.len();
+    points.extend(cut_points.iter().skip(1));
     let cut_chain: Vec<u32> = std::iter::once(0)
-        .chain((cut_first..plan.len()).map(|i| i as u32))
-        .chain(std::iter::once(toes_columns as u32))
+        .chain((cut_first..points.len()).map(|i| i as u32))
+        .chain(std::iter::once(rim.toes_columns as u32))
         .collect();
     let (lo, hi) = inner.iter().fold(
         (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
@@ -97,24 +192,35 @@ pub(super) fn build(anatomy: &Anatomy, edge_m: f64) -> Result<Surface, BuildFail
         while y < hi.y {
             let p = DVec2::new(x, y);
             let h = spacing(p);
-            if contains(&inner, p)
-                && ring_distance(&inner, p) >= CLEARANCE_EDGES * h
+            if contains(inner, p)
+                && ring_distance(inner, p) >= CLEARANCE_EDGES * h
                 && segment_distance(p, cut_a, cut_b) >= CLEARANCE_EDGES * h
             {
-                plan.push(p);
+                points.push(p);
             }
             y += h;
         }
         x += spacing(DVec2::new(x, 0.0)) * 0.75f64.sqrt();
         row += 1;
     }
+    Plantar {
+        points,
+        cut_chain,
+        cut: (cut_a, cut_b),
+    }
+}
 
+/// The Delaunay triangles of the plantar points inside the inner ring, facing down; checks that
+/// every ring and cut edge is an edge of the triangulation.
+fn plantar_triangles(plantar: &Plantar, inner: &[DVec2]) -> Result<Vec<[u32; 3]>, BuildFailure> {
+    let plan = &plantar.points;
+    let n = inner.len();
     let points: Vec<Point> = plan.iter().map(|p| Point { x: p.x, y: p.y }).collect();
     let delaunay = delaunator::triangulate(&points);
     let mut triangles = Vec::with_capacity(delaunay.len() + 2 * n * 8);
     for t in delaunay.triangles.chunks_exact(3) {
         let (a, b, c) = (plan[t[0]], plan[t[1]], plan[t[2]]);
-        if contains(&inner, (a + b + c) / 3.0) {
+        if contains(inner, (a + b + c) / 3.0) {
             // The sole faces down: clockwise seen from above.
             if (b - a).perp_dot(c - a) > 0.0 {
                 triangles.push([t[0] as u32, t[2] as u32, t[1] as u32]);
@@ -133,14 +239,21 @@ pub(super) fn build(anatomy: &Anatomy, edge_m: f64) -> Result<Surface, BuildFail
             "an outline edge is missing from the plantar triangulation",
         ));
     }
-    if !cut_chain.windows(2).all(|w| has_edge(w[0], w[1])) {
+    if !plantar.cut_chain.windows(2).all(|w| has_edge(w[0], w[1])) {
         return Err(BuildFailure(
             "an MTP cut edge is missing from the plantar triangulation",
         ));
     }
+    Ok(triangles)
+}
+
+/// The segment of each plantar triangle: toes on the toe pads' side of the cut.
+fn plantar_segments(anatomy: &Anatomy, plantar: &Plantar, triangles: &[[u32; 3]]) -> Vec<Segment> {
+    let plan = &plantar.points;
+    let (cut_a, cut_b) = plantar.cut;
     let cut_normal = (cut_b - cut_a).perp();
     let toes_sign = (anatomy.pads[0] - cut_a).dot(cut_normal).signum();
-    let mut segment: Vec<Segment> = triangles
+    triangles
         .iter()
         .map(|t| {
             let c = (plan[t[0] as usize] + plan[t[1] as usize] + plan[t[2] as usize]) / 3.0;
@@ -150,18 +263,26 @@ pub(super) fn build(anatomy: &Anatomy, edge_m: f64) -> Result<Surface, BuildFail
                 Segment::Foot
             }
         })
-        .collect();
-    let mut rounded_edge = vec![false; triangles.len()];
-    let mut positions: Vec<DVec3> = plan
-        .iter()
-        .map(|p| p.extend(anatomy.relief_m(*p)))
-        .collect();
+        .collect()
+}
 
-    // Rounded edge: rings on a quarter ellipse from the plantar ring out to the outline and up.
+/// Rounded edge: rings on a quarter ellipse from the plantar ring (vertices `0..n` of `parts`)
+/// out to the outline and up, meshed `RINGS_PER_EDGE` rings per edge length of arc; appends its
+/// vertices after the `plantar_len` plantar points and its triangles, facing outwards.
+fn add_rounded_edge(rim: &Rim, plantar_len: usize, edge_m: f64, parts: &mut Parts) {
+    let Rim {
+        normals,
+        radii,
+        heights,
+        inner,
+        toes_columns,
+        ..
+    } = rim;
+    let n = rim.outer.len();
     // Ramanujan's approximation of the quarter-ellipse arc.
     let arc = radii
         .iter()
-        .zip(&heights)
+        .zip(heights)
         .map(|(a, b)| {
             std::f64::consts::FRAC_PI_4 * (3.0 * (a + b) - ((3.0 * a + b) * (a + 3.0 * b)).sqrt())
         })
@@ -171,23 +292,24 @@ pub(super) fn build(anatomy: &Anatomy, edge_m: f64) -> Result<Surface, BuildFail
         if k == 0 {
             i as u32
         } else {
-            (plan.len() + (k - 1) * n + i) as u32
+            (plantar_len + (k - 1) * n + i) as u32
         }
     };
     // Ring k of column i sits at ellipse angle thetas[i][k], spaced evenly in arc length.
     let thetas: Vec<Vec<f64>> = (0..n)
         .map(|i| even_arc_angles(radii[i], heights[i], rings))
         .collect();
+    let positions = &mut parts.positions;
     let ring_point = |k: usize, i: usize| {
         let theta = thetas[i][k];
         let xy = inner[i] + normals[i] * radii[i] * theta.sin();
         xy.extend(positions[i].z + heights[i] * (1.0 - theta.cos()))
     };
-    let rim: Vec<DVec3> = (1..=rings)
+    let ring: Vec<DVec3> = (1..=rings)
         .flat_map(|k| (0..n).map(move |i| (k, i)))
         .map(|(k, i)| ring_point(k, i))
         .collect();
-    positions.extend(rim);
+    positions.extend(ring);
     for k in 0..rings {
         for i in 0..n {
             let theta_mid = 0.5 * (thetas[i][k] + thetas[i][k + 1]);
@@ -202,14 +324,14 @@ pub(super) fn build(anatomy: &Anatomy, edge_m: f64) -> Result<Surface, BuildFail
             let (a_mid, b_mid) = (0.5 * (radii[i] + radii[j]), 0.5 * (heights[i] + heights[j]));
             let outward = (normals[i] + normals[j]).normalize() * (b_mid * theta_mid.sin());
             let outward = outward.extend(-a_mid * theta_mid.cos());
-            let p = |v: u32| positions[v as usize];
+            let p = |v: u32| parts.positions[v as usize];
             // Split along the shorter diagonal.
             let quad = if p(a).distance(p(c)) <= p(b).distance(p(d)) {
                 [[a, b, c], [a, c, d]]
             } else {
                 [[a, b, d], [b, c, d]]
             };
-            let seg = if i < toes_columns {
+            let seg = if i < *toes_columns {
                 Segment::Toes
             } else {
                 Segment::Foot
@@ -219,32 +341,12 @@ pub(super) fn build(anatomy: &Anatomy, edge_m: f64) -> Result<Surface, BuildFail
                 if normal.dot(outward) < 0.0 {
                     t.swap(1, 2);
                 }
-                triangles.push(t);
-                segment.push(seg);
-                rounded_edge.push(true);
+                parts.triangles.push(t);
+                parts.segment.push(seg);
+                parts.rounded_edge.push(true);
             }
         }
     }
-    // The lowest point at z = 0 and the rearmost at x = 0 exactly (outline samples lie on the
-    // dense outline, so within a fraction of a millimetre of its rearmost point already).
-    let lowest = positions.iter().fold(f64::INFINITY, |m, p| m.min(p.z));
-    let rearmost = positions.iter().fold(f64::INFINITY, |m, p| m.min(p.x));
-    for p in &mut positions {
-        p.z -= lowest;
-        p.x -= rearmost;
-    }
-    let outline = outline
-        .iter()
-        .map(|p| DVec2::new(p.x - rearmost, p.y))
-        .collect();
-    Ok(Surface {
-        positions,
-        triangles,
-        segment,
-        rounded_edge,
-        outline,
-        x_shift_m: rearmost,
-    })
 }
 
 /// Angles `0 = t_0 < ... < t_rings = pi / 2` that split the quarter ellipse

@@ -185,9 +185,9 @@ impl Anatomy {
 
     /// Plantar soft-tissue thickness at `p`, m, varying smoothly between regional values:
     /// heel pad 18 mm (Prichasuk 1994, J Bone Joint Surg Br 76:140: about 18 mm in controls),
-    /// midfoot 22 mm (20-25 mm, issue 2), metatarsal heads 11.5 mm (Abouaesha et al. 2001,
-    /// Diabetes Care 24:1270: about 10-13 mm in non-diabetic controls), toes 7.5 mm (6-9 mm,
-    /// issue 2). Values as recalled from those papers, not re-read here.
+    /// midfoot 22 mm (middle of the 20-25 mm commonly quoted), metatarsal heads 11.5 mm (Abouaesha et al. 2001,
+    /// Diabetes Care 24:1270: about 10-13 mm in non-diabetic controls), toes 7.5 mm (middle of the
+    /// 6-9 mm commonly quoted). Values as recalled from those papers, not re-read here.
     pub(super) fn tissue_thickness_m(&self, p: DVec2) -> f64 {
         let u = p.x / self.length_m;
         let heads = self.past_heads_m(p) / self.length_m;

@@ -1,5 +1,7 @@
 //! `stancelab info` and `stancelab import` on the real files of `shared/data/real` (see
 //! SOURCES.md there), an import round trip, and bad inputs (exit 2 naming the file).
+// The CLI's tests write the files the binary reads and read back what it writes.
+#![allow(clippy::disallowed_methods, clippy::disallowed_types)]
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -7,13 +9,12 @@ use std::process::Command;
 use serde_json::Value;
 
 fn real(relative: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/real")
-        .join(relative)
+    stancelab_testdata::shared_path(&format!("data/real/{relative}"))
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("stancelab-issue3-info-{}", std::process::id()));
+    let dir =
+        std::env::temp_dir().join(format!("stancelab-info-and-import-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
 }

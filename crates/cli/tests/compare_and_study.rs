@@ -1,6 +1,8 @@
 //! `stancelab synth` then `stancelab compare`: with the truth's own law and stiffness the peak
 //! errors are near zero; with a 3x stiffer model they are not. `stancelab study` over a small
 //! synthetic cohort prints seed 000's Table 2 layout.
+// The CLI's tests write the files the binary reads and read back what it writes.
+#![allow(clippy::disallowed_methods, clippy::disallowed_types)]
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -8,7 +10,10 @@ use std::process::Command;
 use serde_json::Value;
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("stancelab-issue3-compare-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!(
+        "stancelab-compare-and-study-{}",
+        std::process::id()
+    ));
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
 }
@@ -167,8 +172,7 @@ fn study_over_a_small_cohort_prints_table_2() {
 
 #[test]
 fn a_pressure_only_trial_is_driven_by_its_own_total_load() {
-    let asf = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/real/tekscan_fscan_footpress/FrasP01R.asf");
+    let asf = stancelab_testdata::shared_path("data/real/tekscan_fscan_footpress/FrasP01R.asf");
     let trial = scratch("fscan.stlb");
     json(&[
         "import",
@@ -197,8 +201,9 @@ fn a_pressure_only_trial_is_driven_by_its_own_total_load() {
 
     // A plate of another recording (OpenSim's lab, no placement of this insole) is not used
     // to drive it, and the output says why.
-    let mot = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/real/opensim_gait/gait2354_subject01/subject01_walk1_grf.mot");
+    let mot = stancelab_testdata::shared_path(
+        "data/real/opensim_gait/gait2354_subject01/subject01_walk1_grf.mot",
+    );
     let mixed = scratch("fscan_with_plate.stlb");
     json(&[
         "import",

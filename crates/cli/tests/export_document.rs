@@ -1,6 +1,8 @@
 //! `stancelab export`: the results document of a synthetic trial reads back with the results
 //! crate, carries the simulated force in its element pressures and the measured maps of the
 //! stance, and bad input is an `error:` line with exit status 2.
+// The CLI's tests write the files the binary reads and read back what it writes.
+#![allow(clippy::disallowed_methods, clippy::disallowed_types)]
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
@@ -9,7 +11,8 @@ use serde_json::Value;
 use stancelab_results::read_document;
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("stancelab-issue7-export-{}", std::process::id()));
+    let dir =
+        std::env::temp_dir().join(format!("stancelab-export-document-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
 }
