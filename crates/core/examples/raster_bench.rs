@@ -46,25 +46,21 @@ fn main() -> Result<(), stancelab_core::raster::RasterError> {
             0.25 + std::f64::consts::FRAC_PI_2,
         );
         let mut map = Vec::new();
-        let stats = rasterize(
-            &fx.sole.mesh,
-            &fx.sole.segment,
-            &poses,
-            &forces,
-            &grid,
-            &mut map,
-        )?;
-        // The timing is only meaningful if the frame really was rasterised onto the grid.
-        let inside = (stats.force_inside_n - total).abs() <= 1e-12 * total;
-        let us = per_call_us(calls, || {
-            let _ = rasterize(
+        let mut raster = || {
+            rasterize(
                 &fx.sole.mesh,
                 &fx.sole.segment,
                 &poses,
                 &forces,
                 &grid,
                 &mut map,
-            );
+            )
+        };
+        let stats = raster()?;
+        // The timing is only meaningful if the frame really was rasterised onto the grid.
+        let inside = (stats.force_inside_n - total).abs() <= 1e-12 * total;
+        let us = per_call_us(calls, || {
+            let _ = raster();
         });
         println!(
             "onto 64 x 48 at {:.2} x {:.2} mm: {} loaded elements ({} edge-on), {} cells loaded, \

@@ -10,7 +10,7 @@ use crate::document::{
     ForceTrack, GridPlacement, InstantEntry, MapsSection, ModelSection, PoseTracks,
     ResultsDocument, SegmentTrack, SimulationSection, TrialSection, Units, FORMAT, VERSION,
 };
-use crate::error::ResultsError;
+use crate::error::{length, ResultsError};
 use crate::sole_section::sole_section;
 
 /// Default limit on exported simulation frames: a force plate at 1 kHz gives ~700 frames per
@@ -42,18 +42,6 @@ pub struct ResultsInput<'a> {
     pub instants: &'a StanceInstants,
     /// At most this many simulation frames are exported, evenly spread.
     pub max_frames: usize,
-}
-
-fn length(what: &str, found: usize, expected: usize) -> Result<(), ResultsError> {
-    if found == expected {
-        Ok(())
-    } else {
-        Err(ResultsError::Length {
-            what: what.to_owned(),
-            found,
-            expected,
-        })
-    }
 }
 
 /// Indices of `times` inside `[start, end]`, evenly thinned to at most `max` (first and last

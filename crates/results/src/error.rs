@@ -62,3 +62,16 @@ pub enum ResultsError {
     #[error("the model configuration does not serialise to JSON: {0}")]
     Model(String),
 }
+
+/// `Ok` when `found == expected`, else [`ResultsError::Length`] naming `what`.
+pub(crate) fn length(what: &str, found: usize, expected: usize) -> Result<(), ResultsError> {
+    if found == expected {
+        Ok(())
+    } else {
+        Err(ResultsError::Length {
+            what: what.to_owned(),
+            found,
+            expected,
+        })
+    }
+}
