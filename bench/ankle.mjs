@@ -1,6 +1,6 @@
 // Ankle solver benchmark (seed 002): the 65-point EDEM and DEM stances with 7600 springs and the
 // 400-run sensitivity grid, natively (`stancelab ankle --bench`), with ratios to the DEM stance
-// measured in the same process. Goals (issue 6): EDEM stance < 50 ms, grid < 10 s.
+// measured in the same process. Goals: EDEM stance < 50 ms, grid < 10 s.
 //
 // Run: cargo build --release -p stancelab-cli && node bench/ankle.mjs [path/to/stancelab]
 

@@ -1,7 +1,7 @@
 //! Instants and footprint registration on the real in-shoe Tekscan F-Scan insoles (shared/data/real,
 //! SOURCES.md: FrasP01R.asf and FrasP01L.asf, 31.25 Hz, row 0 at the toes).
 //!
-//! Regressions of issue 3: MS fell one sample after LR when the insole's total force rose from heel
+//! Regressions: MS fell one sample after LR when the insole's total force rose from heel
 //! strike to push-off without a valley (right insole, stance 47..69: LR 52, MS 53); the heel-to-toe
 //! direction was decided by the first and last frames' centres of pressure alone.
 
