@@ -15,7 +15,9 @@ use stancelab_core::geometry::ContactElements;
 use stancelab_core::laws::{
     ContactModel, ElementProperties, Friction, LinearSpringDamper, NormalLaw,
 };
-use stancelab_core::solve::{simulate_load_driven, simulate_pose_driven, LoadDrivenOptions};
+use stancelab_core::solve::{
+    simulate_load_driven, simulate_pose_driven, LoadDrivenOptions, PerElement,
+};
 
 use crate::contact::UnitsArg;
 use crate::io;
@@ -125,10 +127,23 @@ pub fn run(args: &BenchArgs) -> Result<serde_json::Value> {
             let hinge = sole.hinge();
             let loads = WalkingStance::default().load_frames(&sole);
             let options = LoadDrivenOptions::default();
-            let solved =
-                simulate_load_driven(&model, &elements, Some(&hinge), &loads, &options, false)?;
+            let solved = simulate_load_driven(
+                &model,
+                &elements,
+                Some(&hinge),
+                &loads,
+                &options,
+                PerElement::Drop,
+            )?;
             let (load_fast, _) = time(args.repeat, || {
-                simulate_load_driven(&model, &elements, Some(&hinge), &loads, &options, false)
+                simulate_load_driven(
+                    &model,
+                    &elements,
+                    Some(&hinge),
+                    &loads,
+                    &options,
+                    PerElement::Drop,
+                )
             });
             let (pose_fast, _) = time(args.repeat, || {
                 simulate_pose_driven(&model, &elements, Some(&hinge), &solved.kinematics, false)

@@ -159,12 +159,12 @@ pub fn compare_trial(
         subject: subject.map_or(stem, |s| s.id.clone()),
         group: subject.map_or_else(|| "unknown".to_owned(), |s| group_label(&s.group)),
         model: model.name().to_owned(),
-        drive: prepared.drive,
-        registration: prepared.registration,
-        notes: prepared.notes,
-        stances: prepared.stances,
-        stance_index: prepared.stance_index,
-        instants: prepared.instants,
+        drive: prepared.drive(),
+        registration: prepared.registration(),
+        notes: prepared.notes().to_vec(),
+        stances: prepared.stances().to_vec(),
+        stance_index: prepared.stance_index(),
+        instants: *prepared.instants(),
         comparison,
     })
 }

@@ -48,16 +48,16 @@ fn ankle(prepared: &PreparedTrial) -> Result<AnkleSection> {
     let talus = geometry.talus.clone();
     let stance = default_stance(ANKLE_POINTS);
     let solution = AnkleModel::new(geometry)?.simulate(&stance, &AnkleConfig::default())?;
-    let (t0, t1) = (prepared.stance.start_s, prepared.stance.end_s);
+    let (t0, t1) = (prepared.stance().start_s, prepared.stance().end_s);
     let times_s: Vec<f64> = stance
         .iter()
         .map(|p| t0 + 0.01 * p.stance_percent * (t1 - t0))
         .collect();
-    let lm = &prepared.sole.landmarks;
+    let lm = &prepared.sole().landmarks;
     let origin = 0.5 * (lm.medial_malleolus + lm.lateral_malleolus);
     Ok(ankle_section(
         &talus,
-        prepared.sole.side,
+        prepared.sole().side,
         origin,
         &times_s,
         &solution.pressures_pa,

@@ -10,7 +10,8 @@ use stancelab_core::gait::WalkingStance;
 use stancelab_core::geometry::ContactElements;
 use stancelab_core::laws::{ContactModel, ElementProperties, RegionalModuli};
 use stancelab_core::solve::{
-    simulate_load_driven, simulate_pose_driven, LoadDrivenOptions, LoadFrame, StanceResult,
+    simulate_load_driven, simulate_pose_driven, LoadDrivenOptions, LoadFrame, PerElement,
+    StanceResult,
 };
 use stancelab_core::Pose;
 
@@ -178,7 +179,11 @@ pub fn simulate(args: &StanceArgs) -> Result<(StanceResult, usize)> {
                 Some(&hinge),
                 &frames,
                 &options,
-                args.per_element,
+                if args.per_element {
+                    PerElement::Keep
+                } else {
+                    PerElement::Drop
+                },
             )?
         }
         Drive::Poses => {

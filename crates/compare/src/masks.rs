@@ -20,17 +20,8 @@ pub const TOES_DISTAL_FRACTION: f64 = 0.07;
 /// Along the head line from MTH1 (0) to MTH5 (1), the toes medial of this fraction are the hallux.
 pub const HALLUX_SPLIT_FRACTION: f64 = 0.2;
 
-/// The three subareas of seed 000 (section 2.4, Figure 3a); the toes belong to the forefoot.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Subarea {
-    /// Behind the malleoli.
-    Hindfoot,
-    /// Between the malleoli and the metatarsal heads.
-    Midfoot,
-    /// The metatarsal heads and the toes.
-    Forefoot,
-}
+/// The three subareas of seed 000 (defined in the core with the sole's regions).
+pub use stancelab_core::geometry::Subarea;
 
 /// An area errors are computed over: the whole foot, a subarea or a fine region.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]

@@ -8,7 +8,8 @@ use stancelab_core::laws::{
     ContactModel, ElementProperties, Friction, LinearSpringDamper, NormalLaw, RegionalModuli,
 };
 use stancelab_core::solve::{
-    simulate_load_driven, simulate_pose_driven, LoadDrivenOptions, LoadFrame, StanceFrame,
+    simulate_load_driven, simulate_pose_driven, LoadDrivenOptions, LoadFrame, PerElement,
+    StanceFrame,
 };
 use stancelab_core::Pose;
 
@@ -39,7 +40,7 @@ fn walking_stance_tracks_measured_force_and_cop() {
             Some(&hinge),
             &frames,
             &LoadDrivenOptions::default(),
-            false,
+            PerElement::Drop,
         )
         .unwrap();
         let mut worst_force = 0.0f64;
@@ -135,7 +136,7 @@ fn load_driven_recovers_pose_driven_kinematics() {
         None,
         &frames,
         &LoadDrivenOptions::default(),
-        false,
+        PerElement::Drop,
     )
     .unwrap();
     for (f, s) in frames.iter().zip(&solved.frames) {
@@ -182,7 +183,7 @@ fn zero_and_tiny_loads_are_handled_without_jumps() {
         None,
         &frames,
         &LoadDrivenOptions::default(),
-        true,
+        PerElement::Keep,
     )
     .unwrap();
     for (f, s) in frames.iter().zip(&r.frames) {
@@ -200,7 +201,7 @@ fn zero_and_tiny_loads_are_handled_without_jumps() {
         None,
         &bad,
         &LoadDrivenOptions::default(),
-        false
+        PerElement::Drop
     )
     .is_err());
     bad[4].vertical_force_n = f64::NAN;
@@ -210,7 +211,7 @@ fn zero_and_tiny_loads_are_handled_without_jumps() {
         None,
         &bad,
         &LoadDrivenOptions::default(),
-        false,
+        PerElement::Drop,
     )
     .unwrap_err();
     assert!(err.to_string().contains("frame 4"), "{err}");
@@ -284,7 +285,7 @@ fn unreachable_centre_of_pressure_matches_force_and_is_smooth() {
             None,
             &frames,
             &LoadDrivenOptions::default(),
-            false,
+            PerElement::Drop,
         )
         .unwrap()
     };

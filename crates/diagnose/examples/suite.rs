@@ -322,9 +322,9 @@ fn speed(options: &DiagnoseOptions) -> String {
     let diag = t.elapsed().as_secs_f64();
     println!(
         "\n## Speed (this machine, this run; {} loads, {} measured frames, {} elements)\n",
-        prepared.loads.len(),
-        prepared.measured.frame_count(),
-        prepared.elements.len()
+        prepared.loads().len(),
+        prepared.measured().frame_count(),
+        prepared.elements().len()
     );
     println!("| what | seconds | ratio to one pipeline simulation |");
     println!("|---|---|---|");

@@ -2,14 +2,15 @@
 //! to one trial by minimising the [`Objective`] on its fitted frames, report the error on the
 //! held-out frames and each parameter's standard error.
 
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 
 use serde::Serialize;
-use stancelab_core::geometry::{ContactElements, SoleMesh, SoleParams};
+use stancelab_core::geometry::{SoleMesh, SoleParams};
 use stancelab_pipeline::{ModelConfig, PreparedTrial};
 
+use crate::cache::Forward;
 use crate::error::DiagnoseError;
-use crate::forward::Forward;
 use crate::lm::{minimise, LmOptions};
 use crate::objective::Objective;
 use crate::params::{parameters_of, Effect, Param};
@@ -62,7 +63,8 @@ pub struct Calibration {
     pub simulations: usize,
 }
 
-/// A copy of `prepared` on a sole of `refinement` (same size and side).
+/// A copy of `prepared` on a sole of `refinement` (same size and side), through
+/// [`PreparedTrial::with_sole`] (elements and start poses rebuilt on it).
 ///
 /// # Errors
 /// [`DiagnoseError::Data`] for a refinement the sole generator refuses.
@@ -70,17 +72,28 @@ pub fn with_refinement(
     prepared: &PreparedTrial,
     refinement: f64,
 ) -> Result<PreparedTrial, DiagnoseError> {
-    let mut params = SoleParams::new(prepared.side, prepared.dims.length_m, prepared.dims.width_m);
+    let dims = prepared.dims();
+    let mut params = SoleParams::new(prepared.side(), dims.length_m, dims.width_m);
     params.refinement = refinement;
     let fail = |e: String| DiagnoseError::Data {
         reason: format!("sole at refinement {refinement}: {e}"),
     };
     let sole = SoleMesh::generate(&params).map_err(|e| fail(e.to_string()))?;
-    let elements = ContactElements::from_sole(&sole).map_err(|e| fail(e.to_string()))?;
-    let mut out = prepared.clone();
-    out.sole = sole;
-    out.elements = elements;
-    Ok(out)
+    prepared.with_sole(sole).map_err(|e| fail(e.to_string()))
+}
+
+/// `prepared` on the fit loop's sole of `options` (a refined copy, or itself).
+///
+/// # Errors
+/// As [`with_refinement`].
+pub fn fit_sole<'a>(
+    prepared: &'a PreparedTrial,
+    options: &CalibrateOptions,
+) -> Result<Cow<'a, PreparedTrial>, DiagnoseError> {
+    Ok(match options.refinement {
+        Some(r) => Cow::Owned(with_refinement(prepared, r)?),
+        None => Cow::Borrowed(prepared),
+    })
 }
 
 fn model_at(base: &ModelConfig, params: &[Param], x: &[f64]) -> ModelConfig {
@@ -130,7 +143,7 @@ pub fn fit_some(
     options: &LmOptions,
 ) -> Result<Calibration, DiagnoseError> {
     let unknowns: Vec<_> = params.iter().map(|p| p.unknown()).collect();
-    let measured = &forward.prepared().measured;
+    let measured = forward.prepared().measured();
     let mut best: Option<crate::lm::LmFit> = None;
     let mut iterations = 0;
     let before = forward.simulations();
@@ -242,14 +255,8 @@ pub fn calibrate(
     effects: &[Effect],
     options: &CalibrateOptions,
 ) -> Result<Calibration, DiagnoseError> {
-    let coarse;
-    let prepared = match options.refinement {
-        Some(r) => {
-            coarse = with_refinement(prepared, r)?;
-            &coarse
-        }
-        None => prepared,
-    };
+    let prepared = fit_sole(prepared, options)?;
+    let prepared = prepared.as_ref();
     let forward = Forward::new(prepared);
     let objective = Objective::new(prepared)?.with_estimated_noise(&forward, model)?;
     let starts = starts_for(model, effects, objective.max_measured_pa);

@@ -17,12 +17,12 @@
 use serde::Serialize;
 use stancelab_pipeline::{ModelConfig, PreparedTrial};
 
+use crate::cache::Forward;
 use crate::calibrate::{
-    fit, fit_some, starts_for, with_refinement, CalibrateOptions, Calibration, Estimate,
+    fit, fit_sole, fit_some, starts_for, CalibrateOptions, Calibration, Estimate,
 };
 use crate::cluster::{cluster_test, ClusterOptions, ClusterTest, Field};
 use crate::error::DiagnoseError;
-use crate::forward::Forward;
 use crate::lm::LmOptions;
 use crate::objective::Objective;
 use crate::params::{Effect, Param};
@@ -158,7 +158,7 @@ fn evidence(
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<(Evidence, bool, Option<Calibration>), DiagnoseError> {
     let prepared = forward.prepared();
-    let measured = &prepared.measured;
+    let measured = prepared.measured();
     let maps = forward.maps(&current.model, &objective.all_frames())?;
     let frames = objective.all_frames();
     // The test and the noise floor read the residual through the hard threshold: where both
@@ -171,7 +171,7 @@ fn evidence(
             rows: measured.rows,
             cols: measured.cols,
         },
-        &prepared.masks,
+        prepared.masks(),
         &options.cluster,
     );
     let sig = signatures(
@@ -179,8 +179,8 @@ fn evidence(
         &maps,
         &frames,
         &objective.cells,
-        &prepared.frame,
-        &prepared.masks,
+        prepared.frame(),
+        prepared.masks(),
     );
     // Noise floor: the RMSE that noise of the estimated SD leaves on the cells where the
     // residual is not zero (elsewhere both maps read 0).
@@ -378,14 +378,8 @@ pub fn diagnose_with_progress(
     options: &DiagnoseOptions,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<Diagnosis, DiagnoseError> {
-    let coarse;
-    let prepared = match options.calibrate.refinement {
-        Some(r) => {
-            coarse = with_refinement(prepared, r)?;
-            &coarse
-        }
-        None => prepared,
-    };
+    let prepared = fit_sole(prepared, &options.calibrate)?;
+    let prepared = prepared.as_ref();
     let forward = Forward::new(prepared);
     let objective = Objective::new(prepared)?.with_estimated_noise(&forward, model)?;
     let mut effects: Vec<Effect> = Effect::ALL

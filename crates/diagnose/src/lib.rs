@@ -10,24 +10,24 @@
 //!
 //! Pure Rust, no I/O; builds for `wasm32-unknown-unknown`. Errors are pressure RMSE in kPa.
 
+pub mod cache;
 pub mod calibrate;
 pub mod cluster;
 mod diagnose;
 pub mod error;
-pub mod forward;
 pub mod lm;
 pub mod objective;
 pub mod params;
 mod report;
 pub mod signatures;
 
+pub use cache::Forward;
 pub use calibrate::{calibrate, CalibrateOptions, Calibration, Estimate};
 pub use diagnose::{
     diagnose, diagnose_with_progress, Candidate, DiagnoseOptions, Diagnosis, Evidence, Progress,
     Refit, Step,
 };
 pub use error::DiagnoseError;
-pub use forward::Forward;
 pub use objective::Objective;
 pub use params::{Effect, Param};
 pub use report::{DiagnosisReport, ReportedDiagnosis};

@@ -57,14 +57,14 @@ impl Objective {
     /// [`DiagnoseError::Data`] when the stance has fewer than two blocks of frames or no
     /// loaded cell.
     pub fn new(prepared: &PreparedTrial) -> Result<Self, DiagnoseError> {
-        let m = &prepared.measured;
+        let m = prepared.measured();
         let cells = m.rows * m.cols;
         let frames: Vec<usize> =
-            (prepared.stance.first..prepared.stance.end.min(m.frame_count())).collect();
+            (prepared.stance().first..prepared.stance().end.min(m.frame_count())).collect();
         if frames.len() < 2 * BLOCK_FRAMES {
             return Err(DiagnoseError::Data {
                 reason: format!(
-                    "the stance has {} frames; calibration needs at least {} (record at a higher rate or choose a longer stance with --stance)",
+                    "the stance has {} frames; calibration needs at least {} (record at a higher rate or choose a longer stance by its index)",
                     frames.len(),
                     2 * BLOCK_FRAMES
                 ),
@@ -96,7 +96,7 @@ impl Objective {
         }
         let (fit_frames, held_frames) = frames
             .iter()
-            .partition(|&&f| ((f - prepared.stance.first) / BLOCK_FRAMES) % 2 == 0);
+            .partition(|&&f| ((f - prepared.stance().first) / BLOCK_FRAMES) % 2 == 0);
         Ok(Self {
             cells,
             fit_frames,
@@ -134,7 +134,7 @@ impl Objective {
     ) -> Result<Self, DiagnoseError> {
         let hard = self.with_noise(0.0);
         let frames = hard.all_frames();
-        let measured = &forward.prepared().measured;
+        let measured = forward.prepared().measured();
         let maps = forward.maps(model, &frames)?;
         let values = hard.residual_field(measured, &maps, &frames);
         let sigma_kpa = crate::cluster::noise_sigma_kpa(&crate::cluster::Field {

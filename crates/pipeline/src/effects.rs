@@ -6,12 +6,11 @@
 //! `sensor-saturation`. `damping` is the linear law's own dissipation `c` (seed 000 eq. 1); the
 //! others are the optional fields of [`Effects`].
 
-use glam::{DQuat, DVec3};
 use serde::{Deserialize, Serialize};
 use stancelab_compare::MapSeries;
 use stancelab_core::geometry::{Region, SoleMesh};
 use stancelab_core::laws::{LinearSpringDamper, NeptunePowerLaw, NormalLaw};
-use stancelab_core::solve::LoadFrame;
+use stancelab_core::solve::{thickness_factors, LoadFrame};
 
 use crate::error::PipelineError;
 use stancelab_core::raster::gaussian_blur;
@@ -19,6 +18,10 @@ use stancelab_core::raster::gaussian_blur;
 /// Reference indentation of [`NonlinearStiffness`], m: at 5 mm the power law and the linear
 /// law with the same `k` give the same force.
 pub const NONLINEAR_REFERENCE_DEPTH_M: f64 = 0.005;
+
+/// Why [`NonlinearStiffness`] was refused on a law other than the linear one.
+pub const NONLINEAR_NEEDS_LINEAR_LAW: &str =
+    "nonlinear-stiffness extends the linear spring-damper law (seed 000 eq. 1), not this model's law; set the model's law to the linear one to use it";
 
 /// Tissue stiffening with compression: `F = k d_ref (d / d_ref)^p A (1 + c d_dot)` per element,
 /// a power law as seed 004_0e85f2c9b50cf357.txt eq. 3 (c2 = 2.2 for a shoe) with the area of
@@ -206,9 +209,7 @@ impl Effects {
             dissipation_s_per_m: c,
         }) = *law
         else {
-            return Err(bad(
-                "nonlinear-stiffness extends the linear (dem) law; use --law dem with it".into(),
-            ));
+            return Err(bad(NONLINEAR_NEEDS_LINEAR_LAW.into()));
         };
         let p = n.exponent;
         let c1 = k * NONLINEAR_REFERENCE_DEPTH_M.powf(1.0 - p);
@@ -230,22 +231,23 @@ impl Effects {
         if self.regional_multipliers.is_none() && self.thickness_stiffness.is_none() {
             return None;
         }
-        let h = &sole.tissue_thickness_m;
-        let mean_h = h.iter().sum::<f64>() / h.len().max(1) as f64;
+        let thickness = self
+            .thickness_stiffness
+            .map(|t| thickness_factors(sole, t.exponent));
         Some(
             sole.region
                 .iter()
-                .zip(h)
-                .map(|(region, &h_i)| {
+                .enumerate()
+                .map(|(i, region)| {
                     let regional = match (self.regional_multipliers, region) {
                         (Some(r), Region::Forefoot) => r.forefoot,
                         (Some(r), Region::Toes) => r.toes,
                         _ => 1.0,
                     };
-                    let thickness = match self.thickness_stiffness {
-                        Some(t) if h_i > 0.0 => (mean_h / h_i).powf(t.exponent),
-                        _ => 1.0,
-                    };
+                    let thickness = thickness
+                        .as_ref()
+                        .and_then(|f| f.get(i).copied())
+                        .unwrap_or(1.0);
                     regional * thickness
                 })
                 .collect(),
@@ -259,12 +261,10 @@ impl Effects {
         let mut out = loads.to_vec();
         for load in &mut out {
             if let Some(g) = self.geometry_offset {
-                let q = load.start.orientation;
-                load.start.position_m += q * DVec3::new(g.x_m, g.y_m, 0.0);
-                load.start.orientation = (q * DQuat::from_rotation_z(g.yaw_rad)).normalize();
+                load.offset_contact_geometry(g.x_m, g.y_m, g.yaw_rad);
             }
             if let Some(t) = self.toe_flexion {
-                load.mtp_angle_rad = Some(load.mtp_angle_rad.unwrap_or(0.0) + t.extra_mtp_rad);
+                load.raise_mtp(t.extra_mtp_rad);
             }
         }
         out

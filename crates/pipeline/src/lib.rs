@@ -16,6 +16,7 @@ mod markers;
 mod model;
 mod prepare;
 mod rasterise;
+mod steps;
 
 pub use effects::{
     Effects, GeometryOffset, NonlinearStiffness, RegionalMultipliers, SensorBlur, SensorSaturation,
@@ -24,12 +25,14 @@ pub use effects::{
 pub use error::{Cause, PipelineError};
 pub use model::{ModelConfig, DEFAULT_STIFFNESS_PA_PER_M};
 pub use prepare::{prepare, Drive, PrepareOptions, PreparedTrial, Registration};
-pub use rasterise::{rasterise_stance, time_bracket};
+pub use rasterise::rasterise_stance;
 
 use stancelab_compare::{CompareOptions, Comparison, MapSeries, StanceComparison};
-use stancelab_core::solve::{simulate_load_driven, LoadDrivenOptions, StanceResult};
+use stancelab_core::laws::ContactModel;
+use stancelab_core::solve::{simulate_load_driven, LoadDrivenOptions, PerElement, StanceResult};
 
 use crate::error::AtStage;
+use crate::rasterise::{rasterise_frames, Solved};
 
 /// A simulated stance and its maps on the measured grid.
 #[derive(Clone, Debug)]
@@ -41,31 +44,75 @@ pub struct Simulation {
 }
 
 impl PreparedTrial {
+    /// The load-driven stance of the sole under `model` (the loads through the model's
+    /// effects), keeping or dropping the per-element series.
+    fn solve(
+        &self,
+        model: &ModelConfig,
+        contact: &ContactModel,
+        per_element: PerElement,
+    ) -> Result<StanceResult, PipelineError> {
+        let hinge = self.sole().hinge();
+        simulate_load_driven(
+            contact,
+            self.elements(),
+            Some(&hinge),
+            &model.effects.loads(self.loads()),
+            &LoadDrivenOptions::default(),
+            per_element,
+        )
+        .at("simulating the stance")
+    }
+
     /// Simulates the stance under `model` and rasterises it onto the measured grid.
     ///
     /// # Errors
     /// [`PipelineError`] for a model that cannot be built or loads the solver refuses.
     pub fn simulate(&self, model: &ModelConfig) -> Result<Simulation, PipelineError> {
-        let contact = model.contact_model(&self.sole, &self.elements)?;
-        let hinge = self.sole.hinge();
-        let result = simulate_load_driven(
-            &contact,
-            &self.elements,
-            Some(&hinge),
-            &model.effects.loads(&self.loads),
-            &LoadDrivenOptions::default(),
-            true,
-        )
-        .at("simulating the stance")?;
+        let contact = model.contact_model(self.sole(), self.elements())?;
+        let result = self.solve(model, &contact, PerElement::Keep)?;
         let mut simulated = rasterise_stance(
-            &self.sole,
+            self.sole(),
             &result,
-            &self.grid,
-            &self.measured,
-            &self.times_s,
+            self.grid(),
+            self.measured(),
+            self.times_s(),
         )?;
         model.effects.apply_sensor(&mut simulated);
         Ok(Simulation { result, simulated })
+    }
+
+    /// The simulated maps of `model` at the measured `frames` only (the other frames are
+    /// zero), Pa, on the measured grid: [`PreparedTrial::simulate`]'s maps at those frames (to
+    /// rounding), at about half the cost. The solver drops its per-element series and only the
+    /// simulated frames around the requested ones are rasterised, their element forces
+    /// recomputed from the solved kinematics ([`StanceResult::element_normal_forces`]). For
+    /// calibration, which needs only the fitted frames.
+    ///
+    /// # Errors
+    /// As [`PreparedTrial::simulate`].
+    pub fn simulate_frames(
+        &self,
+        model: &ModelConfig,
+        frames: &[usize],
+    ) -> Result<MapSeries, PipelineError> {
+        let contact = model.contact_model(self.sole(), self.elements())?;
+        let result = self.solve(model, &contact, PerElement::Drop)?;
+        let solved = Solved {
+            sole: self.sole(),
+            elements: self.elements(),
+            contact: &contact,
+            result: &result,
+        };
+        let mut simulated = rasterise_frames(
+            &solved,
+            self.grid(),
+            self.measured(),
+            self.times_s(),
+            frames,
+        )?;
+        model.effects.apply_sensor(&mut simulated);
+        Ok(simulated)
     }
 
     /// Seed 000's comparison of `simulation` with the measured maps.
@@ -74,13 +121,13 @@ impl PreparedTrial {
     /// [`PipelineError`] when the simulated maps are not on the measured grid or a metric fails.
     pub fn compare(&self, simulation: &Simulation) -> Result<StanceComparison, PipelineError> {
         Comparison {
-            measured: &self.measured,
+            measured: self.measured(),
             simulated: &simulation.simulated,
-            masks: &self.masks,
-            frame: &self.frame,
-            dims: &self.dims,
-            stance: &self.stance,
-            instants: &self.instants,
+            masks: self.masks(),
+            frame: self.frame(),
+            dims: self.dims(),
+            stance: self.stance(),
+            instants: self.instants(),
         }
         .run(&CompareOptions::default())
         .at("comparing")

@@ -1,11 +1,16 @@
-//! Simulated element forces onto the measured sensor grid, at the measured frame times.
+//! Simulated element forces onto the measured sensor grid, at the measured frame times: every
+//! frame ([`rasterise_stance`]) or only the frames a residual needs ([`rasterise_frames`]).
 
 use stancelab_compare::MapSeries;
-use stancelab_core::geometry::SoleMesh;
-use stancelab_core::raster::{rasterize, SensorGrid};
+use stancelab_core::geometry::{ContactElements, SoleMesh};
+use stancelab_core::laws::ContactModel;
+use stancelab_core::raster::{
+    lerp_frames, rasterize_frame, rasterize_stance, resample_frames, time_bracket, OutsideSpan,
+    SensorGrid, StanceRasterError,
+};
 use stancelab_core::solve::StanceResult;
 
-use crate::error::{AtStage, PipelineError};
+use crate::error::{AtStage, Cause, PipelineError};
 
 /// Rasterises every simulated frame onto `grid` (force-preserving area overlap) and
 /// interpolates linearly to `times_s`; maps outside the simulated time span are zero. The
@@ -21,82 +26,90 @@ pub fn rasterise_stance(
     like: &MapSeries,
     times_s: &[f64],
 ) -> Result<MapSeries, PipelineError> {
-    let Some(series) = result.elements.as_ref() else {
-        return Err(PipelineError::Model {
-            reason: "the simulation kept no element forces; simulate with keep_elements".into(),
-        });
-    };
-    let cells = grid.len();
-    let hinge = sole.hinge();
-    let mut maps = Vec::with_capacity(result.kinematics.len() * cells);
-    let mut map = Vec::with_capacity(cells);
-    for (k, kin) in result.kinematics.iter().enumerate() {
-        let forces = series.normal_frame(k).ok_or_else(|| PipelineError::Model {
-            reason: format!("simulated frame {k} has no element forces"),
-        })?;
-        rasterize(
-            &sole.mesh,
-            &sole.segment,
-            &kin.segment_poses(Some(&hinge)),
-            forces,
-            grid,
-            &mut map,
-        )
-        .at(&format!("rasterising simulated frame {k}"))?;
-        maps.extend_from_slice(&map);
-    }
-    let mut frames_pa = Vec::with_capacity(times_s.len() * cells);
-    for &t in times_s {
-        match time_bracket(&result.t_s, t) {
-            Some((j, w)) => {
-                let a = maps.get(j * cells..(j + 1) * cells).unwrap_or_default();
-                let b = maps.get((j + 1) * cells..(j + 2) * cells).unwrap_or(a);
-                frames_pa.extend(a.iter().zip(b).map(|(x, y)| (1.0 - w) * x + w * y));
-            }
-            None => frames_pa.extend(std::iter::repeat_n(0.0, cells)),
-        }
-    }
+    let maps = rasterize_stance(sole, result, grid).map_err(stance_raster_error)?;
     let mut simulated = like.clone();
-    simulated.frames_pa = frames_pa;
+    simulated.frames_pa = resample_frames(
+        &maps.maps_pa,
+        maps.cells,
+        &result.t_s,
+        times_s,
+        OutsideSpan::Zero,
+    );
     Ok(simulated)
 }
 
-/// The simulated frame `j` at or before `t` and the weight of frame `j + 1`; `None` outside
-/// the simulated span (1 ns slack).
-pub fn time_bracket(times: &[f64], t: f64) -> Option<(usize, f64)> {
-    let (first, last) = (*times.first()?, *times.last()?);
-    let eps = 1e-9;
-    if t < first - eps || t > last + eps {
-        return None;
-    }
-    if times.len() < 2 {
-        return Some((0, 0.0));
-    }
-    let j = times.partition_point(|&x| x <= t).clamp(1, times.len() - 1) - 1;
-    let span = times[j + 1] - times[j];
-    let w = if span > 0.0 {
-        ((t - times[j]) / span).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    Some((j, w))
+/// The simulation's element forces and kinematics, for [`rasterise_frames`].
+pub(crate) struct Solved<'a> {
+    /// The sole the stance was solved on.
+    pub sole: &'a SoleMesh,
+    /// Its contact elements.
+    pub elements: &'a ContactElements,
+    /// The contact model it was solved with.
+    pub contact: &'a ContactModel,
+    /// The solved stance (with or without its per-element series).
+    pub result: &'a StanceResult,
 }
 
-#[cfg(test)]
-mod tests {
-    use super::time_bracket as bracket;
+/// [`rasterise_stance`] at the measured `frames` only (indices into `times_s`; the other
+/// frames of the result are zero): only the simulated frames around them are rasterised, their
+/// element forces from [`StanceResult::element_normal_forces`].
+///
+/// # Errors
+/// Rasterisation errors naming the simulated frame.
+pub(crate) fn rasterise_frames(
+    solved: &Solved<'_>,
+    grid: &SensorGrid,
+    like: &MapSeries,
+    times_s: &[f64],
+    frames: &[usize],
+) -> Result<MapSeries, PipelineError> {
+    let result = solved.result;
+    let hinge = solved.sole.hinge();
+    let cells = grid.len();
+    let mut out = like.clone();
+    out.frames_pa.iter_mut().for_each(|v| *v = 0.0);
+    let mut rastered: Vec<Option<Vec<f64>>> = vec![None; result.kinematics.len()];
+    for &f in frames {
+        let Some((j, w)) = times_s.get(f).and_then(|&t| time_bracket(&result.t_s, t)) else {
+            continue;
+        };
+        for k in [j, (j + 1).min(result.kinematics.len().saturating_sub(1))] {
+            if rastered.get(k).is_some_and(Option::is_none) {
+                let (Some(kin), Some(forces)) = (
+                    result.kinematics.get(k),
+                    result.element_normal_forces(solved.contact, solved.elements, Some(&hinge), k),
+                ) else {
+                    continue;
+                };
+                let mut map = Vec::with_capacity(cells);
+                rasterize_frame(solved.sole, kin, &forces, grid, &mut map)
+                    .at(&format!("rasterising simulated frame {k}"))?;
+                rastered[k] = Some(map);
+            }
+        }
+        let a = rastered.get(j).and_then(Option::as_ref);
+        let b = rastered.get(j + 1).and_then(Option::as_ref).or(a);
+        if let (Some(a), Some(b), Some(dst)) =
+            (a, b, out.frames_pa.get_mut(f * cells..(f + 1) * cells))
+        {
+            for (d, v) in dst.iter_mut().zip(lerp_frames(a, b, w)) {
+                *d = v;
+            }
+        }
+    }
+    Ok(out)
+}
 
-    #[test]
-    fn bracket_interpolates_inside_and_refuses_outside() {
-        let t = [0.0, 0.1, 0.3];
-        assert_eq!(bracket(&t, 0.0), Some((0, 0.0)));
-        let (j, w) = bracket(&t, 0.2).unwrap();
-        assert_eq!(j, 1);
-        assert!((w - 0.5).abs() < 1e-12);
-        assert_eq!(bracket(&t, 0.3), Some((1, 1.0)));
-        assert_eq!(bracket(&t, 0.31), None);
-        assert_eq!(bracket(&t, -0.01), None);
-        assert_eq!(bracket(&[], 0.0), None);
-        assert_eq!(bracket(&[0.5], 0.5), Some((0, 0.0)));
+fn stance_raster_error(e: StanceRasterError) -> PipelineError {
+    match e {
+        StanceRasterError::NoElementForces { frame } => PipelineError::Model {
+            reason: format!(
+                "simulated frame {frame} has no element forces; simulate keeping the per-element series"
+            ),
+        },
+        StanceRasterError::Frame { frame, source } => PipelineError::Step {
+            stage: format!("rasterising simulated frame {frame}"),
+            cause: Box::new(Cause::Raster(source)),
+        },
     }
 }

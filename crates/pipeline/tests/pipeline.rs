@@ -23,23 +23,23 @@ fn synthetic() -> (Trial, ModelConfig) {
 fn the_truth_model_reproduces_the_measured_maps() {
     let (trial, model) = synthetic();
     let prepared = prepare(&trial, &PrepareOptions::default()).unwrap();
-    assert_eq!(prepared.drive, Drive::ForcePlate);
-    assert_eq!(prepared.registration, Registration::Markers);
-    assert_eq!(prepared.times_s.len(), prepared.measured.frame_count());
+    assert_eq!(prepared.drive(), Drive::ForcePlate);
+    assert_eq!(prepared.registration(), Registration::Markers);
+    assert_eq!(prepared.times_s().len(), prepared.measured().frame_count());
     let sim = prepared.simulate(&model).unwrap();
     assert_eq!(
         sim.simulated.frames_pa.len(),
-        prepared.measured.frames_pa.len()
+        prepared.measured().frames_pa.len()
     );
 
     // Rasterising keeps the load, and maps are interpolated linearly in time: on every
     // measured frame inside the simulated span, the map's total equals the solver's vertical
     // force interpolated to that time. The sensor grid covers the foot, so only f64 rounding
     // separates them (1e-9 relative).
-    let cell_area = prepared.measured.row_pitch_m * prepared.measured.col_pitch_m;
+    let cell_area = prepared.measured().row_pitch_m * prepared.measured().col_pitch_m;
     let t = &sim.result.t_s;
     let mut checked = 0;
-    for (f, &time) in prepared.times_s.iter().enumerate() {
+    for (f, &time) in prepared.times_s().iter().enumerate() {
         let j = t.partition_point(|&x| x <= time);
         if j == 0 || j >= t.len() {
             continue;
@@ -93,7 +93,7 @@ fn bad_requests_are_typed_errors() {
     let (trial, _) = synthetic();
     let found = prepare(&trial, &PrepareOptions::default())
         .unwrap()
-        .stances
+        .stances()
         .len();
     let err = prepare(
         &trial,
@@ -150,7 +150,7 @@ fn the_drive_can_be_chosen() {
         ..PrepareOptions::default()
     };
     let by_maps = prepare(&trial, &pressure).unwrap();
-    assert_eq!(by_maps.drive, Drive::Pressure);
+    assert_eq!(by_maps.drive(), Drive::Pressure);
     // Driven by the measured maps' total load: the simulated load follows it within the
     // sensor's noise and threshold losses (5 % of the peak force).
     let sim = by_maps.simulate(&model).unwrap();
@@ -186,12 +186,12 @@ fn an_unnamed_side_comes_from_the_insole_outline() {
         let trial = stancelab_trial::import_pressure(&bytes, name, &Default::default()).unwrap();
         assert!(trial.subject.is_none() && trial.pressure[0].foot.is_none());
         let p = prepare(&trial, &PrepareOptions::default()).unwrap();
-        assert_eq!(p.side, side, "{name}");
-        assert_eq!(p.sole.params.side, side, "{name}");
+        assert_eq!(p.side(), side, "{name}");
+        assert_eq!(p.sole().params.side, side, "{name}");
         assert!(
-            p.notes.iter().any(|n| n.contains("insole's outline")),
+            p.notes().iter().any(|n| n.contains("insole's outline")),
             "{name}: {:?}",
-            p.notes
+            p.notes()
         );
     }
 }

@@ -31,12 +31,12 @@ pub fn document_from_pipeline(
     let trial = TrialSection {
         file: file.to_owned(),
         subject: subject.to_owned(),
-        side: prepared.side,
-        stance_index: prepared.stance_index,
-        stance: prepared.stance,
-        drive: json_name(&prepared.drive),
-        registration: json_name(&prepared.registration),
-        notes: prepared.notes.clone(),
+        side: prepared.side(),
+        stance_index: prepared.stance_index(),
+        stance: *prepared.stance(),
+        drive: json_name(&prepared.drive()),
+        registration: json_name(&prepared.registration()),
+        notes: prepared.notes().to_vec(),
     };
     let model = ModelSection {
         name: model.name().to_owned(),
@@ -45,13 +45,13 @@ pub fn document_from_pipeline(
     build_document(&ResultsInput {
         trial: &trial,
         model: &model,
-        sole: &prepared.sole,
+        sole: &prepared.sole(),
         result: &simulation.result,
-        loads: &prepared.loads,
-        measured: &prepared.measured,
+        loads: &prepared.loads(),
+        measured: &prepared.measured(),
         simulated: &simulation.simulated,
-        grid: &prepared.grid,
-        instants: &prepared.instants,
+        grid: &prepared.grid(),
+        instants: &prepared.instants(),
         max_frames,
     })
 }

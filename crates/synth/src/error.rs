@@ -1,6 +1,6 @@
 //! Typed errors of the synthesiser; each says what was wrong and how to fix it.
 
-use stancelab_core::raster::RasterError;
+use stancelab_core::raster::{RasterError, StanceRasterError};
 use stancelab_core::{InputError, MeshError};
 use stancelab_trial::TrialError;
 use thiserror::Error;
@@ -33,6 +33,15 @@ pub enum SynthError {
     /// The load-driven simulation returned no per-element series (a bug: please report it).
     #[error("the stance simulation returned no per-element forces")]
     NoElementSeries,
+}
+
+impl From<StanceRasterError> for SynthError {
+    fn from(e: StanceRasterError) -> Self {
+        match e {
+            StanceRasterError::NoElementForces { .. } => Self::NoElementSeries,
+            StanceRasterError::Frame { source, .. } => Self::Raster(source),
+        }
+    }
 }
 
 /// Shorthand for a [`SynthError::Parameter`].

@@ -2,33 +2,11 @@
 
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
-use stancelab_core::geometry::{Region, SoleMesh};
+use stancelab_core::geometry::SoleMesh;
 use stancelab_core::raster::SensorGrid;
 
-/// The subareas of seed 000_fd93c816cbd773c1.txt (section 2.4, Fig. 3, after Sawacha et al.
-/// 2012): hindfoot, midfoot and forefoot (metatarsal heads and toes).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Subarea {
-    /// Heel.
-    Hindfoot,
-    /// Arch.
-    Midfoot,
-    /// Metatarsal heads and toes.
-    Forefoot,
-}
-
-impl Subarea {
-    /// The subarea a sole region lies in.
-    #[must_use]
-    pub fn of(region: Region) -> Self {
-        match region {
-            Region::Heel => Self::Hindfoot,
-            Region::Midfoot => Self::Midfoot,
-            Region::Forefoot | Region::Toes => Self::Forefoot,
-        }
-    }
-}
+/// The subareas of seed 000 (defined in the core with the sole's regions).
+pub use stancelab_core::geometry::Subarea;
 
 /// Peak pressures of seed 000 Table 1 (the largest cell pressure over the stance), Pa.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]

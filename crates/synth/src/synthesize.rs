@@ -3,8 +3,10 @@
 use serde::{Deserialize, Serialize};
 use stancelab_core::geometry::{ContactElements, Region, Side, SoleMesh};
 use stancelab_core::laws::{ContactModel, NormalLaw};
-use stancelab_core::raster::rasterize;
-use stancelab_core::solve::{simulate_load_driven, LoadDrivenOptions, StanceResult};
+use stancelab_core::raster::{rasterize_stance, resample_frames, OutsideSpan};
+use stancelab_core::solve::{
+    simulate_load_driven, thickness_factors, LoadDrivenOptions, PerElement, StanceResult,
+};
 use stancelab_trial::{
     AnteriorDirection, GridPlacement, MeasuredPressure, Provenance, SensorLayout, Subject, Trial,
 };
@@ -141,13 +143,13 @@ pub fn synthesize_hidden(
     let elements = ContactElements::from_sole(&sole)?;
     let mut props = model.stiffness.element_properties(&model.law, &sole)?;
     if let Some(beta) = hidden.thickness_exponent {
-        let h = &sole.tissue_thickness_m;
-        let mean_h = h.iter().sum::<f64>() / h.len().max(1) as f64;
-        let factor: Vec<f64> = h.iter().map(|&h_i| (mean_h / h_i).powf(beta)).collect();
+        let factor = thickness_factors(&sole, beta);
         match props.stiffness_pa_per_m.as_mut() {
             Some(k) => k.iter_mut().zip(&factor).for_each(|(k, f)| *k *= f),
             None => {
-                let scale = props.force_scale.get_or_insert_with(|| vec![1.0; h.len()]);
+                let scale = props
+                    .force_scale
+                    .get_or_insert_with(|| vec![1.0; factor.len()]);
                 scale.iter_mut().zip(&factor).for_each(|(s, f)| *s *= f);
             }
         }
@@ -156,12 +158,10 @@ pub fn synthesize_hidden(
     let mut loads = model.walking.load_frames(&sole);
     for load in &mut loads {
         if let Some([x, y, yaw]) = hidden.geometry_offset {
-            let q = load.start.orientation;
-            load.start.position_m += q * glam::DVec3::new(x, y, 0.0);
-            load.start.orientation = (q * glam::DQuat::from_rotation_z(yaw)).normalize();
+            load.offset_contact_geometry(x, y, yaw);
         }
         if let Some(extra) = hidden.extra_mtp_rad {
-            load.mtp_angle_rad = Some(load.mtp_angle_rad.unwrap_or(0.0) + extra);
+            load.raise_mtp(extra);
         }
     }
     let hinge = sole.hinge();
@@ -171,7 +171,7 @@ pub fn synthesize_hidden(
         Some(&hinge),
         &loads,
         &LoadDrivenOptions::default(),
-        true,
+        PerElement::Keep,
     )?;
     let series = stance
         .elements
@@ -181,33 +181,28 @@ pub fn synthesize_hidden(
     let grid = sensor.grid();
     let cells = grid.len();
 
-    // Noiseless maps of the simulated frames.
-    let frames = stance.t_s.len();
-    let mut sim_maps = Vec::with_capacity(frames * cells);
-    let mut sim_force = Vec::with_capacity(frames);
-    let mut max_off_grid = 0.0f64;
-    let mut map = Vec::with_capacity(cells);
-    for (k, kin) in stance.kinematics.iter().enumerate() {
-        let forces = series.normal_frame(k).ok_or(SynthError::NoElementSeries)?;
-        let poses = kin.segment_poses(Some(&hinge));
-        let stats = rasterize(&sole.mesh, &sole.segment, &poses, forces, &grid, &mut map)?;
-        max_off_grid = max_off_grid.max(stats.force_outside_n);
-        sim_force.push(forces.iter().sum::<f64>());
-        sim_maps.extend_from_slice(&map);
-    }
-
-    // Resample to the sensor's times.
+    // Noiseless maps of the simulated frames, resampled to the sensor's times (a sensor time
+    // past the last simulated frame reads the last one).
+    let simulated = rasterize_stance(&sole, &stance, &grid)?;
+    let max_off_grid = simulated
+        .force_outside_n
+        .iter()
+        .fold(0.0f64, |m, f| m.max(*f));
     let t_s = sensor.sample_times(model.walking.duration_s);
-    let mut noiseless = Vec::with_capacity(t_s.len() * cells);
-    let mut element_force_n = Vec::with_capacity(t_s.len());
-    for &t in &t_s {
-        let (j, w) = bracket(&stance.t_s, t);
-        let a = &sim_maps[j * cells..(j + 1) * cells];
-        let b = &sim_maps[(j + 1).min(frames - 1) * cells..((j + 1).min(frames - 1) + 1) * cells];
-        noiseless.extend(a.iter().zip(b).map(|(x, y)| (1.0 - w) * x + w * y));
-        let fb = sim_force[(j + 1).min(frames - 1)];
-        element_force_n.push((1.0 - w) * sim_force[j] + w * fb);
-    }
+    let noiseless = resample_frames(
+        &simulated.maps_pa,
+        cells,
+        &stance.t_s,
+        &t_s,
+        OutsideSpan::Hold,
+    );
+    let element_force_n = resample_frames(
+        &simulated.element_force_n,
+        1,
+        &stance.t_s,
+        &t_s,
+        OutsideSpan::Hold,
+    );
 
     // Read through the sensor.
     let mask = if sensor.insole_mask {
@@ -250,17 +245,6 @@ pub fn synthesize_hidden(
         noiseless_pa: noiseless,
         reading_pa: reading,
     })
-}
-
-/// Index `j` of the simulated frame at or before `t` (at most the second last) and the weight
-/// of frame `j + 1`, in `[0, 1]`.
-fn bracket(times: &[f64], t: f64) -> (usize, f64) {
-    if times.len() < 2 {
-        return (0, 0.0);
-    }
-    let j = times.partition_point(|&x| x <= t).clamp(1, times.len() - 1) - 1;
-    let w = ((t - times[j]) / (times[j + 1] - times[j])).clamp(0.0, 1.0);
-    (j, w)
 }
 
 fn summarise(

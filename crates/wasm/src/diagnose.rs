@@ -26,13 +26,13 @@ fn residuals_kpa(
     sim: &Simulation,
     frames: &[usize],
 ) -> Result<Vec<f32>, String> {
-    let cells = prepared.measured.rows * prepared.measured.cols;
+    let cells = prepared.measured().rows * prepared.measured().cols;
     let mut out = Vec::with_capacity(frames.len() * cells);
     for &f in frames {
         let range = f * cells..(f + 1) * cells;
         let (Some(s), Some(m)) = (
             sim.simulated.frames_pa.get(range.clone()),
-            prepared.measured.frames_pa.get(range),
+            prepared.measured().frames_pa.get(range),
         ) else {
             return Err(format!("frame {f} is outside the simulated maps"));
         };
@@ -55,8 +55,9 @@ pub fn run(
     let d: Diagnosis =
         diagnose_with_progress(&prepared, model, &DiagnoseOptions::default(), progress)
             .map_err(|e| e.to_string())?;
-    let frames: Vec<usize> =
-        (prepared.stance.first..prepared.stance.end.min(prepared.measured.frame_count())).collect();
+    let frames: Vec<usize> = (prepared.stance().first
+        ..prepared.stance().end.min(prepared.measured().frame_count()))
+        .collect();
     let final_model_json = serde_json::to_string(&d.final_model).map_err(|e| e.to_string())?;
     let reported = d.report(&prepared).map_err(|e| e.to_string())?;
     let before_kpa = residuals_kpa(&prepared, &reported.before, &frames)?;
@@ -65,8 +66,8 @@ pub fn run(
     Ok(DiagnoseResult {
         json,
         final_model_json,
-        rows: prepared.measured.rows,
-        cols: prepared.measured.cols,
+        rows: prepared.measured().rows,
+        cols: prepared.measured().cols,
         frames,
         before_kpa,
         after_kpa,

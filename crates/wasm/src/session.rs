@@ -168,7 +168,7 @@ impl SessionCore {
         let prepared = prepare(trial, options)?;
         let simulation = prepared.simulate(&model)?;
         let comparison = prepared.compare(&simulation)?;
-        let mut maps = MapStore::new(&prepared.measured);
+        let mut maps = MapStore::new(&prepared.measured());
         maps.set_simulated(&simulation.simulated);
         let stem = file
             .rsplit(['/', '\\'])
@@ -181,8 +181,8 @@ impl SessionCore {
             file: file.to_owned(),
             subject: subject.map_or_else(|| stem.to_owned(), |s| s.id.clone()),
             group: subject.map_or_else(|| "unknown".to_owned(), |s| group_label(&s.group)),
-            measured_series: FrameSeries::of(&prepared.measured, &prepared.grid),
-            simulated_series: FrameSeries::of(&simulation.simulated, &prepared.grid),
+            measured_series: FrameSeries::of(&prepared.measured(), &prepared.grid()),
+            simulated_series: FrameSeries::of(&simulation.simulated, &prepared.grid()),
             prepared,
             model,
             comparison,
@@ -198,7 +198,7 @@ impl SessionCore {
         let simulation = self.prepared.simulate(&model)?;
         let comparison = self.prepared.compare(&simulation)?;
         self.maps.set_simulated(&simulation.simulated);
-        self.simulated_series = FrameSeries::of(&simulation.simulated, &self.prepared.grid);
+        self.simulated_series = FrameSeries::of(&simulation.simulated, &self.prepared.grid());
         self.comparison = comparison;
         self.model = model;
         Ok(())
@@ -258,18 +258,18 @@ impl SessionCore {
     #[must_use]
     pub fn instants(&self) -> Vec<InstantMark> {
         let p = &self.prepared;
-        let span = p.stance.duration_s();
+        let span = p.stance().duration_s();
         Instant::ALL
             .iter()
             .map(|&instant| {
-                let frame = p.instants.frame(instant);
-                let time_s = p.measured.time_s(frame);
+                let frame = p.instants().frame(instant);
+                let time_s = p.measured().time_s(frame);
                 InstantMark {
                     name: instant.name(),
                     frame,
                     time_s,
                     stance_fraction: if span > 0.0 {
-                        (time_s - p.stance.start_s) / span
+                        (time_s - p.stance().start_s) / span
                     } else {
                         0.0
                     },
@@ -296,7 +296,7 @@ impl SessionCore {
     /// [`SessionError::Scheme`] for another scheme.
     pub fn region_mask(&self, scheme: &str) -> Result<Vec<u8>, SessionError> {
         let names = Self::region_names(scheme)?;
-        let masks = &self.prepared.masks;
+        let masks = &self.prepared.masks();
         let code = |name: &str| {
             names
                 .iter()
@@ -349,7 +349,7 @@ impl SessionCore {
     /// How the instants were found.
     #[must_use]
     pub fn instant_methods(&self) -> InstantMethods {
-        let i = &self.prepared.instants;
+        let i = &self.prepared.instants();
         InstantMethods {
             peak_method: i.peak_method,
             midstance_method: i.midstance_method,
@@ -361,11 +361,11 @@ impl SessionCore {
     pub fn foot_axes(&self) -> FootAxes {
         let p = &self.prepared;
         FootAxes {
-            origin_m: p.frame.origin_m.to_array(),
-            anterior: p.frame.anterior.to_array(),
-            medial: p.frame.medial().to_array(),
-            length_m: p.dims.length_m,
-            width_m: p.dims.width_m,
+            origin_m: p.frame().origin_m.to_array(),
+            anterior: p.frame().anterior.to_array(),
+            medial: p.frame().medial().to_array(),
+            length_m: p.dims().length_m,
+            width_m: p.dims().width_m,
         }
     }
 
@@ -381,12 +381,12 @@ impl SessionCore {
             subject: &self.subject,
             group: &self.group,
             model: self.model.name(),
-            drive: p.drive,
-            registration: p.registration,
-            notes: &p.notes,
-            stances: &p.stances,
-            stance_index: p.stance_index,
-            instants: &p.instants,
+            drive: p.drive(),
+            registration: p.registration(),
+            notes: &p.notes(),
+            stances: &p.stances(),
+            stance_index: p.stance_index(),
+            instants: &p.instants(),
             comparison: &self.comparison,
         })?)
     }

@@ -133,13 +133,13 @@ impl Session {
     /// Grid rows.
     #[wasm_bindgen(getter)]
     pub fn rows(&self) -> usize {
-        self.core.prepared().measured.rows
+        self.core.prepared().measured().rows
     }
 
     /// Grid columns.
     #[wasm_bindgen(getter)]
     pub fn cols(&self) -> usize {
-        self.core.prepared().measured.cols
+        self.core.prepared().measured().cols
     }
 
     /// Cells per frame (rows x cols).
@@ -151,37 +151,37 @@ impl Session {
     /// Distance between row centres, m.
     #[wasm_bindgen(getter, js_name = rowPitchM)]
     pub fn row_pitch_m(&self) -> f64 {
-        self.core.prepared().measured.row_pitch_m
+        self.core.prepared().measured().row_pitch_m
     }
 
     /// Distance between column centres, m.
     #[wasm_bindgen(getter, js_name = colPitchM)]
     pub fn col_pitch_m(&self) -> f64 {
-        self.core.prepared().measured.col_pitch_m
+        self.core.prepared().measured().col_pitch_m
     }
 
     /// Area one cell's pressure acts on, m2.
     #[wasm_bindgen(getter, js_name = cellAreaM2)]
     pub fn cell_area_m2(&self) -> f64 {
-        self.core.prepared().measured.cell_area_m2
+        self.core.prepared().measured().cell_area_m2
     }
 
     /// Frame rate, Hz.
     #[wasm_bindgen(getter, js_name = rateHz)]
     pub fn rate_hz(&self) -> f64 {
-        self.core.prepared().measured.rate_hz
+        self.core.prepared().measured().rate_hz
     }
 
     /// Time of frame 0, s.
     #[wasm_bindgen(getter, js_name = startTimeS)]
     pub fn start_time_s(&self) -> f64 {
-        self.core.prepared().measured.start_time_s
+        self.core.prepared().measured().start_time_s
     }
 
     /// `left` or `right`.
     #[wasm_bindgen(getter)]
     pub fn side(&self) -> String {
-        match self.core.prepared().side {
+        match self.core.prepared().side() {
             stancelab_core::geometry::Side::Left => "left",
             stancelab_core::geometry::Side::Right => "right",
         }
@@ -191,7 +191,7 @@ impl Session {
     /// `force_plate` or `pressure`: where the simulation's loads come from.
     #[wasm_bindgen(getter)]
     pub fn drive(&self) -> String {
-        match self.core.prepared().drive {
+        match self.core.prepared().drive() {
             stancelab_pipeline::Drive::ForcePlate => "force_plate",
             stancelab_pipeline::Drive::Pressure => "pressure",
         }
@@ -201,7 +201,7 @@ impl Session {
     /// `markers` or `footprint`: how the foot frame was found.
     #[wasm_bindgen(getter)]
     pub fn registration(&self) -> String {
-        match self.core.prepared().registration {
+        match self.core.prepared().registration() {
             stancelab_pipeline::Registration::Markers => "markers",
             stancelab_pipeline::Registration::Footprint => "footprint",
         }
@@ -211,24 +211,24 @@ impl Session {
     /// Index of the compared stance among `stances()`.
     #[wasm_bindgen(getter, js_name = stanceIndex)]
     pub fn stance_index(&self) -> usize {
-        self.core.prepared().stance_index
+        self.core.prepared().stance_index()
     }
 
     /// Why markers or a plate present in the trial were not used.
     pub fn notes(&self) -> Vec<String> {
-        self.core.prepared().notes.clone()
+        self.core.prepared().notes().to_vec()
     }
 
     /// Time of every frame, s.
     #[wasm_bindgen(js_name = frameTimesS)]
     pub fn frame_times_s(&self) -> Vec<f64> {
-        self.core.prepared().times_s.clone()
+        self.core.prepared().times_s().to_vec()
     }
 
     /// Per cell 1 where a sensor is, 0 where none is.
     #[wasm_bindgen(js_name = sensorMask)]
     pub fn sensor_mask(&self) -> Vec<u8> {
-        let mask = &self.core.prepared().measured.sensor_mask;
+        let mask = &self.core.prepared().measured().sensor_mask;
         mask.iter().map(|&s| u8::from(s)).collect()
     }
 
@@ -237,7 +237,7 @@ impl Session {
     /// # Errors
     /// Throws if it cannot be converted (it always can).
     pub fn stances(&self) -> Result<JsValue, JsError> {
-        to_js(&self.core.prepared().stances)
+        to_js(&self.core.prepared().stances())
     }
 
     /// The compared stance: `{first, end, start_s, end_s, complete}`.
@@ -245,7 +245,7 @@ impl Session {
     /// # Errors
     /// Throws if it cannot be converted (it always can).
     pub fn stance(&self) -> Result<JsValue, JsError> {
-        to_js(&self.core.prepared().stance)
+        to_js(&self.core.prepared().stance())
     }
 
     /// The four instants: `{name, frame, time_s, stance_fraction}[]`, IC, LR, MS, PO.

@@ -7,9 +7,9 @@ use stancelab_core::geometry::{ContactElements, Side, SoleMesh, SoleParams};
 use stancelab_core::laws::{
     ContactModel, ElementProperties, Friction, LinearSpringDamper, NormalLaw,
 };
-use stancelab_core::raster::{rasterize, SensorGrid};
+use stancelab_core::raster::{rasterize_frame, SensorGrid};
 use stancelab_core::solve::{
-    simulate_load_driven, simulate_pose_driven, LoadDrivenOptions, StanceResult,
+    simulate_load_driven, simulate_pose_driven, LoadDrivenOptions, PerElement, StanceResult,
 };
 use stancelab_core::{CoreError, InputError, MeshError};
 use stancelab_meshio::{read_mesh, read_poses, MeshIoError, PoseError, Units};
@@ -168,7 +168,7 @@ impl DefaultStance {
             Some(&hinge),
             &loads,
             &LoadDrivenOptions::default(),
-            true,
+            PerElement::Keep,
         )?;
         let length = sole.params.foot_length_m;
         let grid = SensorGrid {
@@ -197,16 +197,7 @@ impl DefaultStance {
         let forces = series
             .normal_frame(k)
             .ok_or(StanceError::Frame { frame: k, frames })?;
-        let hinge = self.sole.hinge();
-        let poses = kin.segment_poses(Some(&hinge));
-        rasterize(
-            &self.sole.mesh,
-            &self.sole.segment,
-            &poses,
-            forces,
-            &self.grid,
-            out,
-        )?;
+        rasterize_frame(&self.sole, kin, forces, &self.grid, out)?;
         Ok(())
     }
 }

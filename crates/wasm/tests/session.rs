@@ -70,7 +70,7 @@ both_targets_test!(
 both_targets_test!(
     fn simulated_force_follows_the_measured_load_over_stance() {
         let s = session(ModelConfig::default());
-        let stance = s.prepared().stance;
+        let stance = s.prepared().stance();
         let measured = s.series("force_n", "measured").unwrap();
         let simulated = s.series("force_n", "simulated").unwrap();
         let peak = measured.iter().copied().fold(0.0, f64::max);
@@ -97,7 +97,7 @@ both_targets_test!(
 both_targets_test!(
     fn the_difference_is_simulated_minus_measured_and_peaks_are_the_largest_cells() {
         let s = session(ModelConfig::default());
-        let f = s.prepared().instants.midstance;
+        let f = s.prepared().instants().midstance;
         let (m, sim, d) = (
             s.frame(Which::Measured, f).unwrap(),
             s.frame(Which::Simulated, f).unwrap(),
@@ -135,9 +135,9 @@ both_targets_test!(
     fn contact_area_and_cop_follow_from_the_map() {
         let s = session(ModelConfig::default());
         let p = s.prepared();
-        let f = p.instants.midstance;
+        let f = p.instants().midstance;
         let map = s.frame(Which::Measured, f).unwrap();
-        let cell_cm2 = p.measured.cell_area_m2 * 1e4;
+        let cell_cm2 = p.measured().cell_area_m2 * 1e4;
         let loaded = map
             .iter()
             .filter(|v| f64::from(**v) * 1e3 > CONTACT_THRESHOLD_PA)
@@ -149,8 +149,8 @@ both_targets_test!(
             s.series("cop_x_m", "measured").unwrap()[f],
             s.series("cop_y_m", "measured").unwrap()[f],
         );
-        let width = p.measured.cols as f64 * p.measured.col_pitch_m;
-        let height = p.measured.rows as f64 * p.measured.row_pitch_m;
+        let width = p.measured().cols as f64 * p.measured().col_pitch_m;
+        let height = p.measured().rows as f64 * p.measured().row_pitch_m;
         assert!(
             (0.0..width).contains(&x) && (0.0..height).contains(&y),
             "CoP ({x}, {y})"
@@ -160,9 +160,9 @@ both_targets_test!(
             s.series("cop_lab_x_m", "measured").unwrap()[f],
             s.series("cop_lab_y_m", "measured").unwrap()[f],
         );
-        let (sin, cos) = p.grid.angle_rad.sin_cos();
-        assert!((lx - (p.grid.origin_m.x + cos * x - sin * y)).abs() < 1e-12);
-        assert!((ly - (p.grid.origin_m.y + sin * x + cos * y)).abs() < 1e-12);
+        let (sin, cos) = p.grid().angle_rad.sin_cos();
+        assert!((lx - (p.grid().origin_m.x + cos * x - sin * y)).abs() < 1e-12);
+        assert!((ly - (p.grid().origin_m.y + sin * x + cos * y)).abs() < 1e-12);
         // No CoP exactly where there is no load.
         for which in ["measured", "simulated"] {
             let force = s.series("force_n", which).unwrap();
@@ -182,7 +182,7 @@ both_targets_test!(
     fn a_stiffer_sole_raises_peaks_and_the_default_model_comes_back_bit_for_bit() {
         let mut s = session(ModelConfig::default());
         let before = s.statistics_json().unwrap();
-        let ms = s.prepared().instants.midstance;
+        let ms = s.prepared().instants().midstance;
         let soft_peak = s.series("peak_kpa", "simulated").unwrap()[ms];
         s.set_model(linear(8e7, 0.0)).unwrap();
         let stiff_peak = s.series("peak_kpa", "simulated").unwrap()[ms];
@@ -241,8 +241,8 @@ both_targets_test!(
         // Peak measured loads at midstance and push off lie in some subarea.
         let subarea = s.region_mask("subarea").unwrap();
         for f in [
-            s.prepared().instants.midstance,
-            s.prepared().instants.push_off,
+            s.prepared().instants().midstance,
+            s.prepared().instants().push_off,
         ] {
             let cell = s.maps().peak_cell(Which::Measured, f).unwrap();
             assert_ne!(subarea[cell], 0, "peak of frame {f} outside every subarea");

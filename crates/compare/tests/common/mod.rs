@@ -12,7 +12,7 @@ use stancelab_core::laws::{
     ContactModel, ElementProperties, Friction, LinearSpringDamper, NormalLaw,
 };
 use stancelab_core::raster::{rasterize, SensorGrid};
-use stancelab_core::solve::{simulate_load_driven, LoadDrivenOptions};
+use stancelab_core::solve::{simulate_load_driven, LoadDrivenOptions, PerElement};
 
 /// `shared/data/real/<relative>` (see SOURCES.md there).
 pub fn real_data(relative: &str) -> Vec<u8> {
@@ -65,7 +65,7 @@ pub fn synthetic(stiffness_pa_per_m: f64) -> Synthetic {
         Some(&hinge),
         &loads,
         &LoadDrivenOptions::default(),
-        true,
+        PerElement::Keep,
     )
     .expect("stance");
     let series = result.elements.as_ref().expect("element series");

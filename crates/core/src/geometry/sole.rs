@@ -60,6 +60,31 @@ pub enum Region {
     Toes,
 }
 
+/// The three subareas of seed 000_fd93c816cbd773c1.txt (section 2.4, Fig. 3a, after Sawacha
+/// et al. 2012) that plantar pressure is reported over; the toes belong to the forefoot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Subarea {
+    /// Behind the malleoli (the heel).
+    Hindfoot,
+    /// Between the malleoli and the metatarsal heads (the arch).
+    Midfoot,
+    /// The metatarsal heads and the toes.
+    Forefoot,
+}
+
+impl Subarea {
+    /// The subarea a sole region lies in.
+    #[must_use]
+    pub fn of(region: Region) -> Self {
+        match region {
+            Region::Heel => Self::Hindfoot,
+            Region::Midfoot => Self::Midfoot,
+            Region::Forefoot | Region::Toes => Self::Forefoot,
+        }
+    }
+}
+
 /// Finer plantar region, for masks (the usual ten-region plantar pressure masks).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -87,6 +112,20 @@ pub enum FineRegion {
 }
 
 impl FineRegion {
+    /// Every fine region, heel to toes (medial before lateral).
+    pub const ALL: [Self; 10] = [
+        Self::MedialHeel,
+        Self::LateralHeel,
+        Self::Midfoot,
+        Self::Mth1,
+        Self::Mth2,
+        Self::Mth3,
+        Self::Mth4,
+        Self::Mth5,
+        Self::Hallux,
+        Self::LesserToes,
+    ];
+
     /// The coarse region this fine region lies in.
     #[must_use]
     pub fn region(self) -> Region {

@@ -21,8 +21,13 @@ mod clip;
 mod error;
 mod grid;
 mod rasterize;
+mod stance;
 
 pub use blur::gaussian_blur;
 pub use error::RasterError;
 pub use grid::{SensorGrid, MAX_GRID_CELLS, PITCH_RANGE_M};
 pub use rasterize::{rasterize, RasterStats, DEGENERATE_PROJECTION_RATIO};
+pub use stance::{
+    lerp_frames, rasterize_frame, rasterize_stance, resample_frames, time_bracket,
+    time_bracket_held, OutsideSpan, StanceMaps, StanceRasterError,
+};

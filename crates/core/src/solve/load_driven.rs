@@ -12,6 +12,7 @@ use crate::error::InputError;
 use crate::geometry::ContactElements;
 use crate::laws::ContactModel;
 use crate::pose::{Hinge, Pose};
+use crate::solve::element_forces::PerElement;
 use crate::solve::frame::{Accumulator, ElementForces};
 use crate::solve::pose_driven::{check_time_increases, ElementSeries, StanceFrame, StanceResult};
 
@@ -250,9 +251,10 @@ pub fn simulate_load_driven(
     hinge: Option<&Hinge>,
     frames: &[LoadFrame],
     options: &LoadDrivenOptions,
-    keep_elements: bool,
+    per_element: PerElement,
 ) -> Result<StanceResult, InputError> {
     validate_load_frames(frames)?;
+    let keep_elements = per_element.keeps();
     let n = elements.len();
     let mut series = keep_elements.then(|| ElementSeries::with_capacity(frames.len(), n));
     let mut buffer = ElementForces::zeros(n);

@@ -263,7 +263,7 @@ pub fn run(case: &Case, options: &DiagnoseOptions) -> Result<Outcome, String> {
     let maps = forward
         .maps(&truth_model, &objective.held_frames)
         .map_err(|e| e.to_string())?;
-    let truth_rmse_kpa = objective.rmse_kpa(&prepared.measured, &maps, &objective.held_frames);
+    let truth_rmse_kpa = objective.rmse_kpa(prepared.measured(), &maps, &objective.held_frames);
     Ok(Outcome {
         case: case.clone(),
         diagnosis,
