@@ -4,11 +4,11 @@
 
 use std::path::PathBuf;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
 use serde_json::json;
-use stancelab_diagnose::{calibrate, CalibrateOptions, Effect};
-use stancelab_pipeline::{ModelConfig, PrepareOptions, PreparedTrial};
+use stancelab_diagnose::{calibrate, CalibrateOptions, DiagnoseError, Effect};
+use stancelab_pipeline::{ModelConfig, PipelineError, PrepareOptions, PreparedTrial};
 
 use crate::compare::prepare_file;
 use crate::io;
@@ -78,6 +78,22 @@ pub fn start_model(path: Option<&PathBuf>) -> Result<ModelConfig> {
     }
 }
 
+/// A calibration or diagnosis error with the command-line flag that changes the setting it
+/// names (the library's errors name the setting, not the flag).
+pub fn with_flag_hint(e: DiagnoseError) -> anyhow::Error {
+    let hint = match &e {
+        DiagnoseError::StanceTooShort { .. } => Some("pick the stance with --stance INDEX"),
+        DiagnoseError::Pipeline(PipelineError::NonlinearNeedsLinearLaw) => {
+            Some("give --model a model whose law has \"kind\": \"linear\"")
+        }
+        _ => None,
+    };
+    match hint {
+        Some(h) => anyhow!("{e}; {h}"),
+        None => e.into(),
+    }
+}
+
 /// The effects of `--effects`.
 pub fn parse_effects(names: &[String]) -> Result<Vec<Effect>> {
     let mut out = Vec::new();
@@ -103,6 +119,7 @@ pub fn run(args: &CalibrateArgs) -> Result<serde_json::Value> {
     };
     let started = std::time::Instant::now();
     let calibration = calibrate(&prepared, &model, &effects, &options)
+        .map_err(with_flag_hint)
         .with_context(|| format!("{name}: calibrating"))?;
     Ok(json!({
         "trial": name,

@@ -7,7 +7,7 @@ use clap::Args;
 use serde_json::json;
 use stancelab_diagnose::{diagnose, DiagnoseOptions};
 
-use crate::calibrate::FitArgs;
+use crate::calibrate::{with_flag_hint, FitArgs};
 
 /// Arguments of `stancelab diagnose`.
 #[derive(Args, Debug)]
@@ -35,7 +35,9 @@ pub fn run(args: &DiagnoseArgs) -> Result<serde_json::Value> {
         ..DiagnoseOptions::default()
     };
     let started = std::time::Instant::now();
-    let d = diagnose(&prepared, &model, &options).with_context(|| format!("{name}: diagnosing"))?;
+    let d = diagnose(&prepared, &model, &options)
+        .map_err(with_flag_hint)
+        .with_context(|| format!("{name}: diagnosing"))?;
     let seconds = started.elapsed().as_secs_f64();
     let report = d
         .report(&prepared)

@@ -13,7 +13,7 @@ use crate::cache::Forward;
 use crate::error::DiagnoseError;
 use crate::lm::{minimise, LmOptions};
 use crate::objective::Objective;
-use crate::params::{parameters_of, Effect, Param};
+use crate::params::{parameters_of, unknown, Effect, Param};
 
 /// Settings of a calibration (default: [`LmOptions::default`], the prepared sole).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -142,7 +142,7 @@ pub fn fit_some(
     starts: &[Vec<f64>],
     options: &LmOptions,
 ) -> Result<Calibration, DiagnoseError> {
-    let unknowns: Vec<_> = params.iter().map(|p| p.unknown()).collect();
+    let unknowns: Vec<_> = params.iter().map(|p| unknown(*p)).collect();
     let measured = forward.prepared().measured();
     let mut best: Option<crate::lm::LmFit> = None;
     let mut iterations = 0;
@@ -229,7 +229,7 @@ pub fn starts_for(base: &ModelConfig, effects: &[Effect], max_measured_pa: f64) 
         let options = match (current, e) {
             // Damping's c is in every linear model (0 = off): start from the effect's values.
             (Some(c), eff) if *eff != Effect::Damping || c.iter().any(|v| *v != 0.0) => vec![c],
-            _ => e.starts(max_measured_pa),
+            _ => crate::params::starts(*e, max_measured_pa),
         };
         starts = starts
             .iter()

@@ -214,8 +214,7 @@ fn evidence(
             let mut params = vec![Param::LogStiffness];
             params.extend_from_slice(effect.parameters());
             let k = Param::LogStiffness.get(&current.model).unwrap_or(0.0);
-            let starts: Vec<Vec<f64>> = effect
-                .starts(objective.max_measured_pa)
+            let starts: Vec<Vec<f64>> = crate::params::starts(effect, objective.max_measured_pa)
                 .into_iter()
                 .map(|s| std::iter::once(k).chain(s).collect())
                 .collect();

@@ -15,6 +15,14 @@ pub enum DiagnoseError {
         /// What is missing and how to get it.
         reason: String,
     },
+    /// The stance has too few measured frames to split into fitted and held-out blocks.
+    #[error("the stance has {frames} frames; calibration needs at least {needed} (record at a higher rate or choose a longer stance by its index)")]
+    StanceTooShort {
+        /// Frames in the stance.
+        frames: usize,
+        /// Frames needed.
+        needed: usize,
+    },
     /// The optimiser was misused (a bug if it reaches a user).
     #[error("calibration: {reason}")]
     Fit {

@@ -54,20 +54,17 @@ impl Objective {
     /// The objective of a prepared trial.
     ///
     /// # Errors
-    /// [`DiagnoseError::Data`] when the stance has fewer than two blocks of frames or no
-    /// loaded cell.
+    /// [`DiagnoseError::StanceTooShort`] when the stance has fewer than two blocks of frames;
+    /// [`DiagnoseError::Data`] when no cell is loaded.
     pub fn new(prepared: &PreparedTrial) -> Result<Self, DiagnoseError> {
         let m = prepared.measured();
         let cells = m.rows * m.cols;
         let frames: Vec<usize> =
             (prepared.stance().first..prepared.stance().end.min(m.frame_count())).collect();
         if frames.len() < 2 * BLOCK_FRAMES {
-            return Err(DiagnoseError::Data {
-                reason: format!(
-                    "the stance has {} frames; calibration needs at least {} (record at a higher rate or choose a longer stance by its index)",
-                    frames.len(),
-                    2 * BLOCK_FRAMES
-                ),
+            return Err(DiagnoseError::StanceTooShort {
+                frames: frames.len(),
+                needed: 2 * BLOCK_FRAMES,
             });
         }
         let mut loaded = vec![false; cells];

@@ -19,10 +19,6 @@ use stancelab_core::raster::gaussian_blur;
 /// law with the same `k` give the same force.
 pub const NONLINEAR_REFERENCE_DEPTH_M: f64 = 0.005;
 
-/// Why [`NonlinearStiffness`] was refused on a law other than the linear one.
-pub const NONLINEAR_NEEDS_LINEAR_LAW: &str =
-    "nonlinear-stiffness extends the linear spring-damper law (seed 000 eq. 1), not this model's law; set the model's law to the linear one to use it";
-
 /// Tissue stiffening with compression: `F = k d_ref (d / d_ref)^p A (1 + c d_dot)` per element,
 /// a power law as seed 004_0e85f2c9b50cf357.txt eq. 3 (c2 = 2.2 for a shoe) with the area of
 /// seed 000 eq. 1 instead of seed 004's eq. 4 scaling; `p = 1` is eq. 1 itself.
@@ -199,7 +195,7 @@ impl Effects {
     /// `k d_ref (d/d_ref)^p A (1 + c d_dot)`.
     ///
     /// # Errors
-    /// [`PipelineError::Model`] for nonlinear stiffness on a non-linear base law.
+    /// [`PipelineError::NonlinearNeedsLinearLaw`] for nonlinear stiffness on another base law.
     pub fn normal_law(&self, law: &NormalLaw) -> Result<NormalLaw, PipelineError> {
         let Some(n) = self.nonlinear_stiffness else {
             return Ok(*law);
@@ -209,7 +205,7 @@ impl Effects {
             dissipation_s_per_m: c,
         }) = *law
         else {
-            return Err(bad(NONLINEAR_NEEDS_LINEAR_LAW.into()));
+            return Err(PipelineError::NonlinearNeedsLinearLaw);
         };
         let p = n.exponent;
         let c1 = k * NONLINEAR_REFERENCE_DEPTH_M.powf(1.0 - p);

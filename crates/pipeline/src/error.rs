@@ -89,6 +89,9 @@ pub enum PipelineError {
         /// What is wrong and how to fix it.
         reason: String,
     },
+    /// [`crate::NonlinearStiffness`] on a law other than the linear one, which it extends.
+    #[error("model: nonlinear-stiffness extends the linear spring-damper law (seed 000 eq. 1), not this model's law; set the model's law to the linear one to use it")]
+    NonlinearNeedsLinearLaw,
     /// A step failed.
     #[error("{stage}: {cause}")]
     Step {

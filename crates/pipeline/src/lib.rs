@@ -10,6 +10,7 @@
 //!
 //! Pure Rust, no I/O; builds for `wasm32-unknown-unknown`.
 
+mod catalogue;
 mod effects;
 mod error;
 mod markers;
@@ -18,6 +19,7 @@ mod prepare;
 mod rasterise;
 mod steps;
 
+pub use catalogue::{Effect, Param};
 pub use effects::{
     Effects, GeometryOffset, NonlinearStiffness, RegionalMultipliers, SensorBlur, SensorSaturation,
     ThicknessStiffness, ToeFlexion, NONLINEAR_REFERENCE_DEPTH_M,

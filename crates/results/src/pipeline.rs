@@ -45,13 +45,13 @@ pub fn document_from_pipeline(
     build_document(&ResultsInput {
         trial: &trial,
         model: &model,
-        sole: &prepared.sole(),
+        sole: prepared.sole(),
         result: &simulation.result,
-        loads: &prepared.loads(),
-        measured: &prepared.measured(),
+        loads: prepared.loads(),
+        measured: prepared.measured(),
         simulated: &simulation.simulated,
-        grid: &prepared.grid(),
-        instants: &prepared.instants(),
+        grid: prepared.grid(),
+        instants: prepared.instants(),
         max_frames,
     })
 }

@@ -168,7 +168,7 @@ impl SessionCore {
         let prepared = prepare(trial, options)?;
         let simulation = prepared.simulate(&model)?;
         let comparison = prepared.compare(&simulation)?;
-        let mut maps = MapStore::new(&prepared.measured());
+        let mut maps = MapStore::new(prepared.measured());
         maps.set_simulated(&simulation.simulated);
         let stem = file
             .rsplit(['/', '\\'])
@@ -181,8 +181,8 @@ impl SessionCore {
             file: file.to_owned(),
             subject: subject.map_or_else(|| stem.to_owned(), |s| s.id.clone()),
             group: subject.map_or_else(|| "unknown".to_owned(), |s| group_label(&s.group)),
-            measured_series: FrameSeries::of(&prepared.measured(), &prepared.grid()),
-            simulated_series: FrameSeries::of(&simulation.simulated, &prepared.grid()),
+            measured_series: FrameSeries::of(prepared.measured(), prepared.grid()),
+            simulated_series: FrameSeries::of(&simulation.simulated, prepared.grid()),
             prepared,
             model,
             comparison,
@@ -198,7 +198,7 @@ impl SessionCore {
         let simulation = self.prepared.simulate(&model)?;
         let comparison = self.prepared.compare(&simulation)?;
         self.maps.set_simulated(&simulation.simulated);
-        self.simulated_series = FrameSeries::of(&simulation.simulated, &self.prepared.grid());
+        self.simulated_series = FrameSeries::of(&simulation.simulated, self.prepared.grid());
         self.comparison = comparison;
         self.model = model;
         Ok(())
@@ -383,10 +383,10 @@ impl SessionCore {
             model: self.model.name(),
             drive: p.drive(),
             registration: p.registration(),
-            notes: &p.notes(),
-            stances: &p.stances(),
+            notes: p.notes(),
+            stances: p.stances(),
             stance_index: p.stance_index(),
-            instants: &p.instants(),
+            instants: p.instants(),
             comparison: &self.comparison,
         })?)
     }
