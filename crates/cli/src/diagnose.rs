@@ -1,4 +1,4 @@
-//! `stancelab diagnose`: the discrepancy workflow of issue 5 on one measured trial: calibrate,
+//! `stancelab diagnose`: the discrepancy workflow on one measured trial: calibrate,
 //! locate significant disagreement, name the missing effect, refit, and show the gap shrink
 //! (`stancelab_diagnose::diagnose`), with seed 000's error tables before and after.
 

@@ -1,4 +1,4 @@
-//! The discrepancy workflow (issue 5): calibrate, locate significant disagreement, try every
+//! The discrepancy workflow: calibrate, locate significant disagreement, try every
 //! missing effect, keep the best if it beats the penalty, repeat.
 //!
 //! Scoring: each candidate is screened as the current model plus one effect (the stiffness and

@@ -1,4 +1,4 @@
-//! stancelab-diagnose: calibration and the discrepancy workflow of issue 5.
+//! stancelab-diagnose: calibration and the discrepancy workflow (what a model is missing).
 //!
 //! - [`calibrate()`]: fit a trial's stiffness (and any catalogue effect's parameters) by
 //!   bounded Levenberg-Marquardt ([`lm`]) on the pressure-map objective ([`objective`]), with

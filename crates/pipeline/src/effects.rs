@@ -1,7 +1,8 @@
-//! The effect catalogue of issue 5: physical effects a base model (seed 000 eq. 1 with a
+//! The effect catalogue: physical effects a base model (seed 000 eq. 1 with a
 //! uniform `k`) may be missing, each with its parameters, applied to one simulation.
 //!
-//! Stable names (CLI, page, tests): `damping`, `nonlinear-stiffness`, `regional-stiffness`,
+//! Stable names (CLI, page, tests; [`crate::Effect`] in `catalogue.rs` lists them with their
+//! parameters): `damping`, `nonlinear-stiffness`, `regional-stiffness`,
 //! `thickness-stiffness`, `geometry-offset`, `toe-flexion`, `sensor-blur`,
 //! `sensor-saturation`. `damping` is the linear law's own dissipation `c` (seed 000 eq. 1); the
 //! others are the optional fields of [`Effects`].

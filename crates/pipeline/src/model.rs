@@ -32,7 +32,7 @@ pub struct ModelConfig {
     /// Stiffness per element from seed 003's regional moduli through seed 002 eq. 2 and the
     /// sole's tissue thickness, replacing the linear law's uniform `k` (linear law only).
     pub regional_stiffness: bool,
-    /// The effect catalogue of issue 5 (all off by default).
+    /// The catalogue effects (all off by default).
     pub effects: Effects,
 }
 

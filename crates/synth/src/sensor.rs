@@ -25,18 +25,9 @@ pub const MAX_SENSOR_VALUES: usize = 1 << 24;
 /// [`stancelab_core::gait::WalkingStance::load_frames`]).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SensorModel {
-    /// Rows (cells along grid-local y).
-    pub rows: usize,
-    /// Columns (cells along grid-local x).
-    pub cols: usize,
-    /// Cell size along grid-local y, m.
-    pub row_pitch_m: f64,
-    /// Cell size along grid-local x, m.
-    pub col_pitch_m: f64,
-    /// Lab (x, y) of the outer corner of cell (0, 0), m.
-    pub origin_m: DVec2,
-    /// Rotation of the grid from the lab axes about +z, rad.
-    pub angle_rad: f64,
+    /// The grid and its placement in the lab (its fields stand at this level in JSON).
+    #[serde(flatten)]
+    pub grid: SensorGrid,
     /// Sampling rate, Hz: frames at `k / rate_hz` from initial contact, each interpolated
     /// linearly in time between the two simulated frames around it.
     pub rate_hz: f64,
@@ -64,12 +55,7 @@ impl SensorModel {
     #[must_use]
     pub fn emed_like() -> Self {
         Self {
-            rows: 32,
-            cols: 92,
-            row_pitch_m: 0.005,
-            col_pitch_m: 0.005,
-            origin_m: DVec2::new(-0.03, -0.08),
-            angle_rad: 0.0,
+            grid: SensorGrid::aligned(32, 92, 0.005, 0.005, DVec2::new(-0.03, -0.08)),
             rate_hz: 100.0,
             noise_sd_pa: 2e3,
             threshold_pa: 5e3,
@@ -93,14 +79,7 @@ impl SensorModel {
     /// The core raster grid.
     #[must_use]
     pub fn grid(&self) -> SensorGrid {
-        SensorGrid {
-            rows: self.rows,
-            cols: self.cols,
-            row_pitch_m: self.row_pitch_m,
-            col_pitch_m: self.col_pitch_m,
-            origin_m: self.origin_m,
-            angle_rad: self.angle_rad,
-        }
+        self.grid
     }
 
     /// Sensor frame times over a stance of `duration_s`, s: `k / rate_hz` up to the end.
@@ -177,7 +156,7 @@ impl SensorModel {
         scratch: &mut Vec<f64>,
     ) {
         if let Some(sigma) = self.blur_sigma_cells {
-            gaussian_blur(map_pa, self.rows, self.cols, sigma, scratch);
+            gaussian_blur(map_pa, self.grid.rows, self.grid.cols, sigma, scratch);
         }
         for (value, &sensor) in map_pa.iter_mut().zip(mask) {
             let mut v = *value;

@@ -310,7 +310,7 @@ fn record_trial(
         Side::Left => stancelab_trial::Side::Left,
     };
     // The grid direction closest to the lab's anterior (+x), which is (cos, -sin) in the grid.
-    let (sin, cos) = sensor.angle_rad.sin_cos();
+    let (sin, cos) = sensor.grid.angle_rad.sin_cos();
     let anterior = if cos.abs() >= sin.abs() {
         if cos >= 0.0 {
             AnteriorDirection::PlusX
@@ -323,16 +323,16 @@ fn record_trial(
         AnteriorDirection::PlusY
     };
     let pressure = MeasuredPressure {
-        rows: sensor.rows,
-        cols: sensor.cols,
+        rows: sensor.grid.rows,
+        cols: sensor.grid.cols,
         layout: SensorLayout::Grid {
-            row_pitch_m: sensor.row_pitch_m,
-            col_pitch_m: sensor.col_pitch_m,
-            sensor_area_m2: sensor.row_pitch_m * sensor.col_pitch_m,
+            row_pitch_m: sensor.grid.row_pitch_m,
+            col_pitch_m: sensor.grid.col_pitch_m,
+            sensor_area_m2: sensor.grid.row_pitch_m * sensor.grid.col_pitch_m,
         },
         placement: GridPlacement {
-            origin_m: sensor.origin_m.to_array(),
-            angle_rad: sensor.angle_rad,
+            origin_m: sensor.grid.origin_m.to_array(),
+            angle_rad: sensor.grid.angle_rad,
             anterior,
         },
         rate_hz: sensor.rate_hz,

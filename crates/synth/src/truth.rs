@@ -282,8 +282,8 @@ impl TruthModel {
     }
 }
 
-/// Effects hidden in a synthetic trial beyond what [`TruthModel`] describes (issue 5's
-/// catalogue; the others are already in the model: `damping` is the linear law's `c`,
+/// Effects hidden in a synthetic trial beyond what [`TruthModel`] describes (the
+/// pipeline's effect catalogue; the others are already in the model: `damping` is the linear law's `c`,
 /// `regional-stiffness` the [`StiffnessMap`] multipliers, `nonlinear-stiffness` a power law,
 /// `sensor-blur` and `sensor-saturation` the [`SensorModel`]). Given to
 /// [`crate::synthesize_hidden`]; recorded in [`crate::Truth::hidden`] only.

@@ -41,8 +41,8 @@ fn bad_sensor_and_walking_parameters_are_named() {
 #[test]
 fn a_grid_too_large_and_a_bad_foot_are_errors() {
     let mut model = TruthModel::healthy_default();
-    model.sensor.rows = 1 << 20;
-    model.sensor.cols = 1 << 20;
+    model.sensor.grid.rows = 1 << 20;
+    model.sensor.grid.cols = 1 << 20;
     assert!(matches!(synthesize(&model, 0), Err(SynthError::Raster(_))));
     let mut model = TruthModel::healthy_default();
     model.foot.foot_length_m = 2.8; // centimetres read as metres

@@ -23,7 +23,7 @@ fn sensor_at_another_rate_keeps_the_force_curve() {
         .fold(0.0, f64::max);
     let bound = sim_dt * sim_dt / 8.0 * curvature;
     let weight = w.body_mass_kg * 9.81;
-    let cells = model.sensor.rows * model.sensor.cols;
+    let cells = model.sensor.grid.rows * model.sensor.grid.cols;
     let mut checked = 0;
     for (k, &t) in times.iter().enumerate() {
         let read_n = s.reading_pa[k * cells..(k + 1) * cells].iter().sum::<f64>() * 25e-6;

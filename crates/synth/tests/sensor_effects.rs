@@ -16,8 +16,8 @@ fn ideal_sensor_preserves_the_truth_force_every_frame() {
         s.truth.max_force_off_grid_n, 0.0,
         "the plate must cover the foot"
     );
-    let cells = model.sensor.rows * model.sensor.cols;
-    let area = model.sensor.row_pitch_m * model.sensor.col_pitch_m;
+    let cells = model.sensor.grid.rows * model.sensor.grid.cols;
+    let area = model.sensor.grid.row_pitch_m * model.sensor.grid.col_pitch_m;
     let pressure = &s.trial.pressure[0];
     let mut compared = 0;
     for (k, truth_n) in s.truth.element_force_n.iter().enumerate() {
@@ -101,11 +101,11 @@ fn blur_preserves_total_force_and_lowers_peaks() {
     let sigma = 1.5;
     model.sensor.blur_sigma_cells = Some(sigma);
     // A plate with 5 cells (> 3 sigma, the kernel's reach) of margin around the previous one.
-    model.sensor.rows += 10;
-    model.sensor.cols += 10;
-    model.sensor.origin_m -= glam::DVec2::splat(5.0 * 0.005);
+    model.sensor.grid.rows += 10;
+    model.sensor.grid.cols += 10;
+    model.sensor.grid.origin_m -= glam::DVec2::splat(5.0 * 0.005);
     let s = synthesize_detailed(&model, 3).unwrap();
-    let cells = model.sensor.rows * model.sensor.cols;
+    let cells = model.sensor.grid.rows * model.sensor.grid.cols;
     for (k, truth_n) in s.truth.element_force_n.iter().enumerate() {
         let read = &s.reading_pa[k * cells..(k + 1) * cells];
         let read_n: f64 = read.iter().sum::<f64>() * 25e-6;

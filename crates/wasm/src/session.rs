@@ -75,20 +75,6 @@ pub struct InstantMark {
 /// The three subareas in mask order (mask value k = index + 1).
 pub const SUBAREA_NAMES: [&str; 3] = ["hindfoot", "midfoot", "forefoot"];
 
-/// The ten fine regions in mask order.
-pub const FINE_REGIONS: [FineRegion; 10] = [
-    FineRegion::MedialHeel,
-    FineRegion::LateralHeel,
-    FineRegion::Midfoot,
-    FineRegion::Mth1,
-    FineRegion::Mth2,
-    FineRegion::Mth3,
-    FineRegion::Mth4,
-    FineRegion::Mth5,
-    FineRegion::Hallux,
-    FineRegion::LesserToes,
-];
-
 /// Seed 000's group labels, as `stancelab compare` writes them.
 fn group_label(group: &SubjectGroup) -> String {
     match group {
@@ -285,7 +271,10 @@ impl SessionCore {
     pub fn region_names(scheme: &str) -> Result<Vec<&'static str>, SessionError> {
         match scheme {
             "subarea" => Ok(SUBAREA_NAMES.to_vec()),
-            "fine" => Ok(FINE_REGIONS.iter().map(|&r| Area::Fine(r).name()).collect()),
+            "fine" => Ok(FineRegion::ALL
+                .iter()
+                .map(|&r| Area::Fine(r).name())
+                .collect()),
             other => Err(SessionError::Scheme(other.to_owned())),
         }
     }
