@@ -367,6 +367,45 @@ pub struct Progress {
     pub fraction_of_step: f64,
 }
 
+/// The catalogue effects already on in `model` (damping only with `c != 0`).
+fn effects_in(model: &ModelConfig) -> Vec<Effect> {
+    let mut effects: Vec<Effect> = Effect::ALL
+        .into_iter()
+        .filter(|e| {
+            e.parameters().iter().all(|p| {
+                p.get(model)
+                    .is_some_and(|v| *e != Effect::Damping || v != 0.0)
+            })
+        })
+        .collect();
+    effects.dedup();
+    effects
+}
+
+/// The best few screened `candidates` (those gaining at least `min_gain`), refitted in full
+/// afterwards; an evident `ceiling` always puts the saturation among them.
+fn finalists(
+    candidates: &[Candidate],
+    ceiling: bool,
+    options: &DiagnoseOptions,
+    min_gain: impl Fn(Effect) -> f64,
+) -> Vec<Candidate> {
+    let mut f: Vec<Candidate> = candidates
+        .iter()
+        .filter(|c| c.relative_gain >= min_gain(c.effect))
+        .take(options.finalists.max(1))
+        .cloned()
+        .collect();
+    if let Some(c) = candidates.iter().find(|c| {
+        ceiling && c.effect == Effect::SensorSaturation && c.relative_gain >= CEILING_MIN_GAIN
+    }) {
+        if !f.iter().any(|x| x.effect == c.effect) {
+            f.push(c.clone());
+        }
+    }
+    f
+}
+
 /// [`diagnose`], calling `progress` before the base fit and each candidate.
 ///
 /// # Errors
@@ -381,16 +420,7 @@ pub fn diagnose_with_progress(
     let prepared = prepared.as_ref();
     let forward = Forward::new(prepared);
     let objective = Objective::new(prepared)?.with_estimated_noise(&forward, model)?;
-    let mut effects: Vec<Effect> = Effect::ALL
-        .into_iter()
-        .filter(|e| {
-            e.parameters().iter().all(|p| {
-                p.get(model)
-                    .is_some_and(|v| *e != Effect::Damping || v != 0.0)
-            })
-        })
-        .collect();
-    effects.dedup();
+    let effects = effects_in(model);
     progress(&Progress {
         step: 0,
         stage: "calibrating the base model".into(),
@@ -421,25 +451,8 @@ pub fn diagnose_with_progress(
                 options.min_relative_gain
             }
         };
-        let finalists: Vec<Candidate> = if significant && steps.len() < options.max_steps {
-            let mut f: Vec<Candidate> = ev
-                .candidates
-                .iter()
-                .filter(|c| c.relative_gain >= min_gain(c.effect))
-                .take(options.finalists.max(1))
-                .cloned()
-                .collect();
-            // An evident ceiling always puts the saturation among the finalists.
-            if let Some(c) = ev.candidates.iter().find(|c| {
-                ceiling
-                    && c.effect == Effect::SensorSaturation
-                    && c.relative_gain >= CEILING_MIN_GAIN
-            }) {
-                if !f.iter().any(|x| x.effect == c.effect) {
-                    f.push(c.clone());
-                }
-            }
-            f
+        let finalists = if significant && steps.len() < options.max_steps {
+            finalists(&ev.candidates, ceiling, options, min_gain)
         } else {
             Vec::new()
         };

@@ -222,6 +222,64 @@ const STEP_RESOLUTION: f64 = 0.1;
 
 /// Minimises the sum of squares of `f`'s residuals from `x0` within `unknowns`' boxes.
 ///
+/// The forward-difference Jacobian columns at `x` (residuals `r` there), counting the
+/// evaluations.
+fn jacobian_at<F>(
+    f: &F,
+    unknowns: &[Unknown],
+    x: &[f64],
+    r: &[f64],
+    evaluations: &mut usize,
+) -> Result<Vec<Vec<f64>>, DiagnoseError>
+where
+    F: Fn(&[f64], &mut Vec<f64>) -> Result<(), DiagnoseError> + Sync,
+{
+    let (points, steps) = difference_points(unknowns, x);
+    let rh = evaluate_all(f, &points)?;
+    *evaluations += rh.len();
+    columns(r, &rh, &steps)
+}
+
+/// `J^T J` with `lambda` times its diagonal (at least 1e-12) added: Marquardt's scaled
+/// damping of the `p x p` normal matrix.
+fn damped(jtj: &[f64], p: usize, lambda: f64) -> Vec<f64> {
+    let mut a = jtj.to_vec();
+    for i in 0..p {
+        a[i * p + i] += lambda * jtj[i * p + i].max(1e-12);
+    }
+    a
+}
+
+/// Whether the step from `x` to `xt` moves some unknown by more than its resolution
+/// (`STEP_RESOLUTION` of its difference step).
+fn resolved(xt: &[f64], x: &[f64], unknowns: &[Unknown]) -> bool {
+    xt.iter()
+        .zip(x)
+        .zip(unknowns)
+        .any(|((a, b), u)| (a - b).abs() > STEP_RESOLUTION * u.step)
+}
+
+/// Standard errors of the `p` unknowns, `sqrt(s^2 (J^T J)^-1_ii)` with `s^2 = S / (n - p)`
+/// at the optimum (`cost` = S over the `r.len()` residuals); NaN without spare residuals or
+/// for a singular `J^T J`.
+fn standard_errors(jacobian: &[Vec<f64>], r: &[f64], cost: f64, p: usize) -> Vec<f64> {
+    let n = r.len();
+    if !(p > 0 && n > p) {
+        return vec![f64::NAN; p];
+    }
+    let (jtj, _) = normal_equations(jacobian, r);
+    let s2 = cost / (n - p) as f64;
+    (0..p)
+        .map(|i| {
+            let mut e = vec![0.0; p];
+            e[i] = 1.0;
+            cholesky_solve(&jtj, &e)
+                .and_then(|col| col.get(i).copied())
+                .map_or(f64::NAN, |v| (s2 * v).sqrt())
+        })
+        .collect()
+}
+
 /// `f(x, out)` fills `out` with the residuals at `x` (always the same count). Stops after
 /// `options.max_iterations` Jacobians, when a kept step lowers `S` by less than
 /// `options.relative_tolerance`, or when the proposed step is below a tenth of every
@@ -272,11 +330,8 @@ where
                 if iterations >= options.max_iterations {
                     break;
                 }
-                let (points, steps) = difference_points(unknowns, &x);
-                let rh = evaluate_all(&f, &points)?;
-                evaluations += rh.len();
                 iterations += 1;
-                columns(&r, &rh, &steps)?
+                jacobian_at(&f, unknowns, &x, &r, &mut evaluations)?
             }
         };
         let (jtj, jtr) = normal_equations(&jacobian, &r);
@@ -285,22 +340,13 @@ where
         let mut kept = None;
         let mut stop = false;
         while lambda <= 1e8 {
-            let mut a = jtj.clone();
-            for i in 0..p {
-                a[i * p + i] += lambda * jtj[i * p + i].max(1e-12);
-            }
-            let Some(delta) = cholesky_solve(&a, &minus_g) else {
+            let Some(delta) = cholesky_solve(&damped(&jtj, p, lambda), &minus_g) else {
                 lambda *= 4.0;
                 continue;
             };
             let mut xt: Vec<f64> = x.iter().zip(&delta).map(|(a, d)| a + d).collect();
             clamp(&mut xt);
-            let resolved = xt
-                .iter()
-                .zip(&x)
-                .zip(unknowns)
-                .any(|((a, b), u)| (a - b).abs() > STEP_RESOLUTION * u.step);
-            if !resolved {
+            if !resolved(&xt, &x, unknowns) {
                 stop = true;
                 break;
             }
@@ -348,29 +394,10 @@ where
     // Uncertainty from the Jacobian at the optimum (computed if the last step moved x).
     let jacobian = match jac {
         Some(j) => j,
-        None if p > 0 => {
-            let (points, steps) = difference_points(unknowns, &x);
-            let rh = evaluate_all(&f, &points)?;
-            evaluations += rh.len();
-            columns(&r, &rh, &steps)?
-        }
+        None if p > 0 => jacobian_at(&f, unknowns, &x, &r, &mut evaluations)?,
         None => Vec::new(),
     };
-    let standard_error = if p > 0 && n > p {
-        let (jtj, _) = normal_equations(&jacobian, &r);
-        let s2 = cost / (n - p) as f64;
-        (0..p)
-            .map(|i| {
-                let mut e = vec![0.0; p];
-                e[i] = 1.0;
-                cholesky_solve(&jtj, &e)
-                    .and_then(|col| col.get(i).copied())
-                    .map_or(f64::NAN, |v| (s2 * v).sqrt())
-            })
-            .collect()
-    } else {
-        vec![f64::NAN; p]
-    };
+    let standard_error = standard_errors(&jacobian, &r, cost, p);
     Ok(LmFit {
         x,
         sum_squares: cost,

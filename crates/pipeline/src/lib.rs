@@ -31,7 +31,7 @@ pub use rasterise::rasterise_stance;
 
 use stancelab_compare::{CompareOptions, Comparison, MapSeries, StanceComparison};
 use stancelab_core::laws::ContactModel;
-use stancelab_core::solve::{simulate_load_driven, LoadDrivenOptions, PerElement, StanceResult};
+use stancelab_core::solve::{simulate_sole_stance, PerElement, StanceResult};
 
 use crate::error::AtStage;
 use crate::rasterise::{rasterise_frames, Solved};
@@ -54,13 +54,11 @@ impl PreparedTrial {
         contact: &ContactModel,
         per_element: PerElement,
     ) -> Result<StanceResult, PipelineError> {
-        let hinge = self.sole().hinge();
-        simulate_load_driven(
+        simulate_sole_stance(
             contact,
+            self.sole(),
             self.elements(),
-            Some(&hinge),
             &model.effects.loads(self.loads()),
-            &LoadDrivenOptions::default(),
             per_element,
         )
         .at("simulating the stance")

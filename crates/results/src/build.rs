@@ -1,6 +1,6 @@
 //! Assembling a [`ResultsDocument`] from a simulated stance and its measurement.
 
-use stancelab_compare::{MapSeries, StanceInstants};
+use stancelab_compare::{MapSeries, StanceInstants, StanceInterval};
 use stancelab_core::geometry::SoleMesh;
 use stancelab_core::raster::SensorGrid;
 use stancelab_core::solve::{LoadFrame, StanceResult};
@@ -44,7 +44,8 @@ pub struct ResultsInput<'a> {
     pub max_frames: usize,
 }
 
-fn length(what: &str, found: usize, expected: usize) -> Result<(), ResultsError> {
+/// `Ok` when `found == expected`, else [`ResultsError::Length`] naming `what`.
+pub(crate) fn length(what: &str, found: usize, expected: usize) -> Result<(), ResultsError> {
     if found == expected {
         Ok(())
     } else {
@@ -102,6 +103,43 @@ fn nearest(times: &[f64], t: f64) -> usize {
         }
     }
     best
+}
+
+/// The measured and simulated maps of the stance's frames on the measured grid.
+fn maps_section(
+    input: &ResultsInput<'_>,
+    stance: &StanceInterval,
+) -> Result<MapsSection, ResultsError> {
+    let (measured, simulated) = (input.measured, input.simulated);
+    let map_frames = stance.first..stance.end;
+    let frame = |maps: &MapSeries, f: usize| -> Result<Vec<f64>, ResultsError> {
+        maps.frame(f)
+            .map(rounded)
+            .map_err(|_| ResultsError::Stance {
+                first: stance.first,
+                end: stance.end,
+                frames: maps.frame_count(),
+            })
+    };
+    Ok(MapsSection {
+        grid: GridPlacement {
+            rows: input.grid.rows,
+            cols: input.grid.cols,
+            row_pitch_m: input.grid.row_pitch_m,
+            col_pitch_m: input.grid.col_pitch_m,
+            origin_m: input.grid.origin_m.to_array(),
+            angle_rad: input.grid.angle_rad,
+        },
+        sensor_mask: measured.sensor_mask.clone(),
+        times_s: map_frames.clone().map(|f| measured.time_s(f)).collect(),
+        measured_pa: map_frames
+            .clone()
+            .map(|f| frame(measured, f))
+            .collect::<Result<_, _>>()?,
+        simulated_pa: map_frames
+            .map(|f| frame(simulated, f))
+            .collect::<Result<_, _>>()?,
+    })
 }
 
 /// Builds the document.
@@ -191,35 +229,7 @@ pub fn build_document(input: &ResultsInput<'_>) -> Result<ResultsDocument, Resul
         times_s,
     };
 
-    let map_frames = stance.first..stance.end;
-    let frame = |maps: &MapSeries, f: usize| -> Result<Vec<f64>, ResultsError> {
-        maps.frame(f)
-            .map(rounded)
-            .map_err(|_| ResultsError::Stance {
-                first: stance.first,
-                end: stance.end,
-                frames: maps.frame_count(),
-            })
-    };
-    let maps = MapsSection {
-        grid: GridPlacement {
-            rows: input.grid.rows,
-            cols: input.grid.cols,
-            row_pitch_m: input.grid.row_pitch_m,
-            col_pitch_m: input.grid.col_pitch_m,
-            origin_m: input.grid.origin_m.to_array(),
-            angle_rad: input.grid.angle_rad,
-        },
-        sensor_mask: measured.sensor_mask.clone(),
-        times_s: map_frames.clone().map(|f| measured.time_s(f)).collect(),
-        measured_pa: map_frames
-            .clone()
-            .map(|f| frame(measured, f))
-            .collect::<Result<_, _>>()?,
-        simulated_pa: map_frames
-            .map(|f| frame(simulated, f))
-            .collect::<Result<_, _>>()?,
-    };
+    let maps = maps_section(input, &stance)?;
     length(
         "grid cells",
         measured.cells(),

@@ -2,6 +2,7 @@
 
 use thiserror::Error;
 
+use crate::build::length;
 use crate::document::{AnkleSection, ResultsDocument, FORMAT, VERSION};
 use crate::error::ResultsError;
 
@@ -47,18 +48,6 @@ pub fn read_document(json: &str) -> Result<ResultsDocument, ReadError> {
         serde_json::from_value(value).map_err(|e| ReadError::Json(e.to_string()))?;
     check_shapes(&doc)?;
     Ok(doc)
-}
-
-fn length(what: &str, found: usize, expected: usize) -> Result<(), ResultsError> {
-    if found == expected {
-        Ok(())
-    } else {
-        Err(ResultsError::Length {
-            what: what.to_owned(),
-            found,
-            expected,
-        })
-    }
 }
 
 /// Every index of the flat vertex-index triples `triangles` names one of `vertices` vertices.

@@ -4,9 +4,7 @@ use serde::{Deserialize, Serialize};
 use stancelab_core::geometry::{ContactElements, Region, Side, SoleMesh};
 use stancelab_core::laws::{ContactModel, NormalLaw};
 use stancelab_core::raster::{rasterize_stance, resample_frames, OutsideSpan};
-use stancelab_core::solve::{
-    simulate_load_driven, thickness_factors, LoadDrivenOptions, PerElement, StanceResult,
-};
+use stancelab_core::solve::{simulate_sole_stance, thickness_factors, PerElement, StanceResult};
 use stancelab_trial::{
     AnteriorDirection, GridPlacement, MeasuredPressure, Provenance, SensorLayout, Subject, Trial,
 };
@@ -164,15 +162,7 @@ pub fn synthesize_hidden(
             load.raise_mtp(extra);
         }
     }
-    let hinge = sole.hinge();
-    let stance = simulate_load_driven(
-        &contact,
-        &elements,
-        Some(&hinge),
-        &loads,
-        &LoadDrivenOptions::default(),
-        PerElement::Keep,
-    )?;
+    let stance = simulate_sole_stance(&contact, &sole, &elements, &loads, PerElement::Keep)?;
     let series = stance
         .elements
         .as_ref()

@@ -8,9 +8,7 @@ use stancelab_core::laws::{
     ContactModel, ElementProperties, Friction, LinearSpringDamper, NormalLaw,
 };
 use stancelab_core::raster::{rasterize_frame, SensorGrid};
-use stancelab_core::solve::{
-    simulate_load_driven, simulate_pose_driven, LoadDrivenOptions, PerElement, StanceResult,
-};
+use stancelab_core::solve::{simulate_pose_driven, simulate_sole_stance, PerElement, StanceResult};
 use stancelab_core::{CoreError, InputError, MeshError};
 use stancelab_meshio::{read_mesh, read_poses, MeshIoError, PoseError, Units};
 use thiserror::Error;
@@ -53,17 +51,18 @@ pub enum StanceError {
     },
 }
 
+/// The linear law (seed 000 eq. 1, stiffness Pa/m, dissipation s/m) bound to `elements` with
+/// default element properties and no friction.
 fn linear_model(
     elements: &ContactElements,
     stiffness_pa_per_m: f64,
     dissipation_s_per_m: f64,
-    props: &ElementProperties,
 ) -> Result<ContactModel, InputError> {
     let law = NormalLaw::Linear(LinearSpringDamper {
         stiffness_pa_per_m,
         dissipation_s_per_m,
     });
-    ContactModel::new(law, Friction::None, elements, props)
+    ContactModel::new(law, Friction::None, elements, &ElementProperties::default())
 }
 
 /// The linear law on a rigid mesh over a pose sequence, as `stancelab contact --law dem` does:
@@ -154,22 +153,9 @@ impl DefaultStance {
         };
         let sole = SoleMesh::generate(&SoleParams::new(side, 0.27, 0.10))?;
         let elements = ContactElements::from_sole(&sole)?;
-        let model = linear_model(
-            &elements,
-            stiffness_pa_per_m,
-            dissipation_s_per_m,
-            &ElementProperties::default(),
-        )?;
+        let model = linear_model(&elements, stiffness_pa_per_m, dissipation_s_per_m)?;
         let loads = WalkingStance::default().load_frames(&sole);
-        let hinge = sole.hinge();
-        let result = simulate_load_driven(
-            &model,
-            &elements,
-            Some(&hinge),
-            &loads,
-            &LoadDrivenOptions::default(),
-            PerElement::Keep,
-        )?;
+        let result = simulate_sole_stance(&model, &sole, &elements, &loads, PerElement::Keep)?;
         let length = sole.params.foot_length_m;
         let grid = SensorGrid {
             rows: (0.16 / MAP_PITCH_M).round() as usize,
@@ -302,12 +288,7 @@ impl RigidContact {
     ) -> Result<Self, StanceError> {
         let mesh = read_mesh(mesh_bytes, Some(mesh_name), Units::Auto)?.mesh;
         let elements = ContactElements::from_mesh(&mesh)?;
-        let model = linear_model(
-            &elements,
-            stiffness_pa_per_m,
-            dissipation_s_per_m,
-            &ElementProperties::default(),
-        )?;
+        let model = linear_model(&elements, stiffness_pa_per_m, dissipation_s_per_m)?;
         let frames = read_poses(poses_csv)?.stance_frames();
         Ok(Self {
             elements,

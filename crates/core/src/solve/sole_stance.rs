@@ -1,0 +1,32 @@
+//! The load-driven stance of a parametric sole, as the pipeline, the synthetic truth and the
+//! page's default stance run it.
+
+use crate::error::InputError;
+use crate::geometry::{ContactElements, SoleMesh};
+use crate::laws::ContactModel;
+use crate::solve::element_forces::PerElement;
+use crate::solve::load_driven::{simulate_load_driven, LoadDrivenOptions, LoadFrame};
+use crate::solve::pose_driven::StanceResult;
+
+/// [`simulate_load_driven`] on `sole` (its contact `elements`, bound by `model`), the toes
+/// turning about the sole's MTP hinge, with the default solver settings.
+///
+/// # Errors
+/// As [`simulate_load_driven`].
+pub fn simulate_sole_stance(
+    model: &ContactModel,
+    sole: &SoleMesh,
+    elements: &ContactElements,
+    loads: &[LoadFrame],
+    per_element: PerElement,
+) -> Result<StanceResult, InputError> {
+    let hinge = sole.hinge();
+    simulate_load_driven(
+        model,
+        elements,
+        Some(&hinge),
+        loads,
+        &LoadDrivenOptions::default(),
+        per_element,
+    )
+}
