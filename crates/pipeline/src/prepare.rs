@@ -210,7 +210,7 @@ fn sensor_grid(maps: &MapSeries, rec: &MeasuredPressure) -> SensorGrid {
 }
 
 /// Prepares the first pressure recording of `trial` (seed 000_fd93c816cbd773c1.txt sections
-/// 2.3-2.4) in six steps ([`crate::steps`]): the stance from the total load; the side; the
+/// 2.3-2.4) in six steps (`steps.rs`): the stance from the total load; the side; the
 /// foot frame from the foot markers when they lie over the grid (else from the footprint); the
 /// masks and a sole of the subject's size (else the footprint's); the loads from the first
 /// force plate when it covers the stance over the grid (else from the maps); the instants.

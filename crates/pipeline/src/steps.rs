@@ -137,9 +137,13 @@ pub(crate) fn markers_over_grid<'a>(
 /// What step 3 finds: seed 000 Fig. 3's foot frame on the grid, the foot's size, the floor
 /// landmarks of the masks, and how the frame was found.
 pub(crate) struct Registered {
+    /// Seed 000's foot frame on the grid.
     pub frame: FootFrame,
+    /// Foot length and width.
     pub dims: FootDimensions,
+    /// Malleoli and metatarsal heads on the floor, grid frame.
     pub landmarks: FloorLandmarks,
+    /// Markers or footprint.
     pub registration: Registration,
 }
 
@@ -284,11 +288,17 @@ fn load_frame(t_s: f64, force_n: f64, cop_m: DVec2, start: (Pose, Option<f64>)) 
 /// What step 5 is given: the recording, the stance, the measured total load (N) and frame
 /// times (s), and the start poses on the sole.
 pub(crate) struct DriveInputs<'a> {
+    /// The recording and its maps.
     pub recording: &'a Recording<'a>,
+    /// The stance used.
     pub stance: &'a StanceInterval,
+    /// Measured total load per frame, N.
     pub total_n: &'a [f64],
+    /// Measured frame times, s.
     pub times_s: &'a [f64],
+    /// Where the start poses come from.
     pub poses: &'a StartPoses,
+    /// The sole the start poses are found on.
     pub sole: &'a SoleMesh,
 }
 
