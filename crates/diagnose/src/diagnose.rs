@@ -1,4 +1,4 @@
-//! The discrepancy workflow (issue 5): calibrate, locate significant disagreement, try every
+//! The discrepancy workflow: calibrate, locate significant disagreement, try every
 //! missing effect, keep the best if it beats the penalty, repeat.
 //!
 //! Scoring: each candidate is screened as the current model plus one effect (the stiffness and
@@ -17,12 +17,12 @@
 use serde::Serialize;
 use stancelab_pipeline::{ModelConfig, PreparedTrial};
 
+use crate::cache::Forward;
 use crate::calibrate::{
-    fit, fit_some, starts_for, with_refinement, CalibrateOptions, Calibration, Estimate,
+    fit, fit_sole, fit_some, starts_for, CalibrateOptions, Calibration, Estimate,
 };
 use crate::cluster::{cluster_test, ClusterOptions, ClusterTest, Field};
 use crate::error::DiagnoseError;
-use crate::forward::Forward;
 use crate::lm::LmOptions;
 use crate::objective::Objective;
 use crate::params::{Effect, Param};
@@ -158,7 +158,7 @@ fn evidence(
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<(Evidence, bool, Option<Calibration>), DiagnoseError> {
     let prepared = forward.prepared();
-    let measured = &prepared.measured;
+    let measured = prepared.measured();
     let maps = forward.maps(&current.model, &objective.all_frames())?;
     let frames = objective.all_frames();
     // The test and the noise floor read the residual through the hard threshold: where both
@@ -171,7 +171,7 @@ fn evidence(
             rows: measured.rows,
             cols: measured.cols,
         },
-        &prepared.masks,
+        prepared.masks(),
         &options.cluster,
     );
     let sig = signatures(
@@ -179,8 +179,8 @@ fn evidence(
         &maps,
         &frames,
         &objective.cells,
-        &prepared.frame,
-        &prepared.masks,
+        prepared.frame(),
+        prepared.masks(),
     );
     // Noise floor: the RMSE that noise of the estimated SD leaves on the cells where the
     // residual is not zero (elsewhere both maps read 0).
@@ -214,8 +214,7 @@ fn evidence(
             let mut params = vec![Param::LogStiffness];
             params.extend_from_slice(effect.parameters());
             let k = Param::LogStiffness.get(&current.model).unwrap_or(0.0);
-            let starts: Vec<Vec<f64>> = effect
-                .starts(objective.max_measured_pa)
+            let starts: Vec<Vec<f64>> = crate::params::starts(effect, objective.max_measured_pa)
                 .into_iter()
                 .map(|s| std::iter::once(k).chain(s).collect())
                 .collect();
@@ -368,26 +367,8 @@ pub struct Progress {
     pub fraction_of_step: f64,
 }
 
-/// [`diagnose`], calling `progress` before the base fit and each candidate.
-///
-/// # Errors
-/// As [`diagnose`].
-pub fn diagnose_with_progress(
-    prepared: &PreparedTrial,
-    model: &ModelConfig,
-    options: &DiagnoseOptions,
-    progress: &mut dyn FnMut(&Progress),
-) -> Result<Diagnosis, DiagnoseError> {
-    let coarse;
-    let prepared = match options.calibrate.refinement {
-        Some(r) => {
-            coarse = with_refinement(prepared, r)?;
-            &coarse
-        }
-        None => prepared,
-    };
-    let forward = Forward::new(prepared);
-    let objective = Objective::new(prepared)?.with_estimated_noise(&forward, model)?;
+/// The catalogue effects already on in `model` (damping only with `c != 0`).
+fn effects_in(model: &ModelConfig) -> Vec<Effect> {
     let mut effects: Vec<Effect> = Effect::ALL
         .into_iter()
         .filter(|e| {
@@ -398,6 +379,48 @@ pub fn diagnose_with_progress(
         })
         .collect();
     effects.dedup();
+    effects
+}
+
+/// The best few screened `candidates` (those gaining at least `min_gain`), refitted in full
+/// afterwards; an evident `ceiling` always puts the saturation among them.
+fn finalists(
+    candidates: &[Candidate],
+    ceiling: bool,
+    options: &DiagnoseOptions,
+    min_gain: impl Fn(Effect) -> f64,
+) -> Vec<Candidate> {
+    let mut f: Vec<Candidate> = candidates
+        .iter()
+        .filter(|c| c.relative_gain >= min_gain(c.effect))
+        .take(options.finalists.max(1))
+        .cloned()
+        .collect();
+    if let Some(c) = candidates.iter().find(|c| {
+        ceiling && c.effect == Effect::SensorSaturation && c.relative_gain >= CEILING_MIN_GAIN
+    }) {
+        if !f.iter().any(|x| x.effect == c.effect) {
+            f.push(c.clone());
+        }
+    }
+    f
+}
+
+/// [`diagnose`], calling `progress` before the base fit and each candidate.
+///
+/// # Errors
+/// As [`diagnose`].
+pub fn diagnose_with_progress(
+    prepared: &PreparedTrial,
+    model: &ModelConfig,
+    options: &DiagnoseOptions,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<Diagnosis, DiagnoseError> {
+    let prepared = fit_sole(prepared, &options.calibrate)?;
+    let prepared = prepared.as_ref();
+    let forward = Forward::new(prepared);
+    let objective = Objective::new(prepared)?.with_estimated_noise(&forward, model)?;
+    let effects = effects_in(model);
     progress(&Progress {
         step: 0,
         stage: "calibrating the base model".into(),
@@ -428,25 +451,8 @@ pub fn diagnose_with_progress(
                 options.min_relative_gain
             }
         };
-        let finalists: Vec<Candidate> = if significant && steps.len() < options.max_steps {
-            let mut f: Vec<Candidate> = ev
-                .candidates
-                .iter()
-                .filter(|c| c.relative_gain >= min_gain(c.effect))
-                .take(options.finalists.max(1))
-                .cloned()
-                .collect();
-            // An evident ceiling always puts the saturation among the finalists.
-            if let Some(c) = ev.candidates.iter().find(|c| {
-                ceiling
-                    && c.effect == Effect::SensorSaturation
-                    && c.relative_gain >= CEILING_MIN_GAIN
-            }) {
-                if !f.iter().any(|x| x.effect == c.effect) {
-                    f.push(c.clone());
-                }
-            }
-            f
+        let finalists = if significant && steps.len() < options.max_steps {
+            finalists(&ev.candidates, ceiling, options, min_gain)
         } else {
             Vec::new()
         };

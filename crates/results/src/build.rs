@@ -1,9 +1,9 @@
 //! Assembling a [`ResultsDocument`] from a simulated stance and its measurement.
 
-use stancelab_compare::{MapSeries, StanceInstants};
+use stancelab_compare::{MapSeries, StanceInstants, StanceInterval};
 use stancelab_core::geometry::SoleMesh;
 use stancelab_core::raster::SensorGrid;
-use stancelab_core::solve::{ElementSeries, LoadFrame, StanceResult};
+use stancelab_core::solve::{LoadFrame, StanceResult};
 use stancelab_core::Pose;
 
 use crate::document::{
@@ -92,6 +92,43 @@ fn nearest(times: &[f64], t: f64) -> usize {
     best
 }
 
+/// The measured and simulated maps of the stance's frames on the measured grid.
+fn maps_section(
+    input: &ResultsInput<'_>,
+    stance: &StanceInterval,
+) -> Result<MapsSection, ResultsError> {
+    let (measured, simulated) = (input.measured, input.simulated);
+    let map_frames = stance.first..stance.end;
+    let frame = |maps: &MapSeries, f: usize| -> Result<Vec<f64>, ResultsError> {
+        maps.frame(f)
+            .map(rounded)
+            .map_err(|_| ResultsError::Stance {
+                first: stance.first,
+                end: stance.end,
+                frames: maps.frame_count(),
+            })
+    };
+    Ok(MapsSection {
+        grid: GridPlacement {
+            rows: input.grid.rows,
+            cols: input.grid.cols,
+            row_pitch_m: input.grid.row_pitch_m,
+            col_pitch_m: input.grid.col_pitch_m,
+            origin_m: input.grid.origin_m.to_array(),
+            angle_rad: input.grid.angle_rad,
+        },
+        sensor_mask: measured.sensor_mask.clone(),
+        times_s: map_frames.clone().map(|f| measured.time_s(f)).collect(),
+        measured_pa: map_frames
+            .clone()
+            .map(|f| frame(measured, f))
+            .collect::<Result<_, _>>()?,
+        simulated_pa: map_frames
+            .map(|f| frame(simulated, f))
+            .collect::<Result<_, _>>()?,
+    })
+}
+
 /// Builds the document.
 ///
 /// # Errors
@@ -101,37 +138,11 @@ fn nearest(times: &[f64], t: f64) -> usize {
 pub fn build_document(input: &ResultsInput<'_>) -> Result<ResultsDocument, ResultsError> {
     let sole = sole_section(input.sole)?;
     let triangles = sole.triangle_segment.len();
-    let series = input
-        .result
+    let result = input.result;
+    let series = result
         .elements
         .as_ref()
         .ok_or(ResultsError::NoElementSeries)?;
-    check_counts(input, series, triangles)?;
-    let simulation = simulation_section(input, series, triangles)?;
-    let maps = maps_section(input)?;
-    let instants = instants(input, &simulation);
-    Ok(ResultsDocument {
-        format: FORMAT.to_owned(),
-        version: VERSION,
-        units: Units::default(),
-        trial: input.trial.clone(),
-        model: input.model.clone(),
-        sole,
-        simulation,
-        maps,
-        instants,
-        ankle: None,
-    })
-}
-
-/// The element, frame, load and map counts agree, the maps share one grid and the stance lies
-/// within the measured frames.
-fn check_counts(
-    input: &ResultsInput<'_>,
-    series: &ElementSeries,
-    triangles: usize,
-) -> Result<(), ResultsError> {
-    let result = input.result;
     let frames = result.t_s.len();
     length("simulated element count", series.n_elements, triangles)?;
     length("simulated frame summaries", result.frames.len(), frames)?;
@@ -160,19 +171,7 @@ fn check_counts(
             frames: measured.frame_count(),
         });
     }
-    Ok(())
-}
 
-/// The simulation frames within the stance (at most `max_frames`): poses, element pressures
-/// and the simulated and measured force tracks.
-fn simulation_section(
-    input: &ResultsInput<'_>,
-    series: &ElementSeries,
-    triangles: usize,
-) -> Result<SimulationSection, ResultsError> {
-    let result = input.result;
-    let frames = result.t_s.len();
-    let stance = input.trial.stance;
     let picked = frames_in_span(&result.t_s, stance.start_s, stance.end_s, input.max_frames);
     let hinge = input.sole.hinge();
     let mut poses = Vec::with_capacity(picked.len());
@@ -194,7 +193,7 @@ fn simulation_section(
         .collect();
     let summaries = picked.iter().filter_map(|&k| result.frames.get(k));
     let loads = picked.iter().filter_map(|&k| input.loads.get(k));
-    Ok(SimulationSection {
+    let simulation = SimulationSection {
         poses: PoseTracks {
             foot: track(poses.iter().map(|(p, _)| p.foot)),
             toes: track(poses.iter().map(|(p, _)| p.toes)),
@@ -215,57 +214,19 @@ fn simulation_section(
                 .collect(),
         },
         times_s,
-    })
-}
+    };
 
-/// The measured and simulated maps of the stance's frames on the measured grid.
-fn maps_section(input: &ResultsInput<'_>) -> Result<MapsSection, ResultsError> {
-    let (measured, simulated) = (input.measured, input.simulated);
-    let stance = input.trial.stance;
-    let map_frames = stance.first..stance.end;
-    let frame = |maps: &MapSeries, f: usize| -> Result<Vec<f64>, ResultsError> {
-        maps.frame(f)
-            .map(rounded)
-            .map_err(|_| ResultsError::Stance {
-                first: stance.first,
-                end: stance.end,
-                frames: maps.frame_count(),
-            })
-    };
-    let maps = MapsSection {
-        grid: GridPlacement {
-            rows: input.grid.rows,
-            cols: input.grid.cols,
-            row_pitch_m: input.grid.row_pitch_m,
-            col_pitch_m: input.grid.col_pitch_m,
-            origin_m: input.grid.origin_m.to_array(),
-            angle_rad: input.grid.angle_rad,
-        },
-        sensor_mask: measured.sensor_mask.clone(),
-        times_s: map_frames.clone().map(|f| measured.time_s(f)).collect(),
-        measured_pa: map_frames
-            .clone()
-            .map(|f| frame(measured, f))
-            .collect::<Result<_, _>>()?,
-        simulated_pa: map_frames
-            .map(|f| frame(simulated, f))
-            .collect::<Result<_, _>>()?,
-    };
+    let maps = maps_section(input, &stance)?;
     length(
         "grid cells",
         measured.cells(),
         input.grid.rows * input.grid.cols,
     )?;
-    Ok(maps)
-}
 
-/// The stance instants with their map frame and nearest simulation frame.
-fn instants(input: &ResultsInput<'_>, simulation: &SimulationSection) -> Vec<InstantEntry> {
-    let stance = input.trial.stance;
-    InstantEntry::names(input.instants)
+    let instants = InstantEntry::names(input.instants)
         .into_iter()
         .map(|(name, sample)| {
-            let t_s = input.measured.time_s(sample);
+            let t_s = measured.time_s(sample);
             InstantEntry {
                 name: name.to_owned(),
                 t_s,
@@ -273,5 +234,18 @@ fn instants(input: &ResultsInput<'_>, simulation: &SimulationSection) -> Vec<Ins
                 simulation_frame: nearest(&simulation.times_s, t_s),
             }
         })
-        .collect()
+        .collect();
+
+    Ok(ResultsDocument {
+        format: FORMAT.to_owned(),
+        version: VERSION,
+        units: Units::default(),
+        trial: input.trial.clone(),
+        model: input.model.clone(),
+        sole,
+        simulation,
+        maps,
+        instants,
+        ankle: None,
+    })
 }
