@@ -6,12 +6,11 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use serde::Serialize;
-use stancelab_compare::{StanceComparison, StanceInstants, StanceInterval};
 use stancelab_pipeline::{
-    prepare, Drive, ModelConfig, PrepareOptions, PreparedTrial, Registration, Simulation,
+    prepare, ComparisonDocument, Drive, ModelConfig, PrepareOptions, PreparedTrial, Simulation,
+    TrialIdentity,
 };
-use stancelab_trial::{SubjectGroup, Trial};
+use stancelab_trial::Trial;
 
 use crate::import::{load, NpyArgs};
 use crate::law_args::{LawArgs, LawName};
@@ -80,42 +79,6 @@ impl DriveArg {
     }
 }
 
-/// One trial's comparison with its context.
-#[derive(Serialize)]
-pub struct TrialComparison {
-    /// The trial file.
-    pub trial: String,
-    /// Subject id (the file stem without a subject).
-    pub subject: String,
-    /// Seed 000's group label: `HS`, `DNS`, or the trial's own.
-    pub group: String,
-    /// The model's name.
-    pub model: String,
-    /// `force_plate` or `pressure` (total load and load centroid of the maps).
-    pub drive: Drive,
-    /// `markers` or `footprint`.
-    pub registration: Registration,
-    /// Why markers or a plate present in the trial were not used.
-    pub notes: Vec<String>,
-    /// Every stance found in the measured total load.
-    pub stances: Vec<StanceInterval>,
-    /// Index of the compared one.
-    pub stance_index: usize,
-    /// Its instants (frames of the measured series).
-    pub instants: StanceInstants,
-    /// The comparison.
-    pub comparison: StanceComparison,
-}
-
-/// Seed 000's group labels.
-pub fn group_label(group: &SubjectGroup) -> String {
-    match group {
-        SubjectGroup::Healthy => "HS".to_owned(),
-        SubjectGroup::DiabeticNeuropathic => "DNS".to_owned(),
-        SubjectGroup::Other(name) => name.clone(),
-    }
-}
-
 /// Reads and prepares one trial file, with the file name on every error.
 pub fn prepare_file(file: &Path, options: &PrepareOptions) -> Result<PreparedTrial> {
     let (trial, _) = load(file, &NpyArgs::default())?;
@@ -137,36 +100,25 @@ pub fn simulate_trial(
     Ok((prepared, simulation))
 }
 
-/// Everything a comparison of one trial needs.
+/// The comparison document of one trial.
 pub fn compare_trial(
     trial: &Trial,
     file: &Path,
     model_args: &ModelArgs,
     options: &PrepareOptions,
-) -> Result<TrialComparison> {
+) -> Result<ComparisonDocument> {
     let model = model_args.config()?;
     let (prepared, simulation) = simulate_trial(trial, file, &model, options)?;
     let name = file.display().to_string();
     let comparison = prepared
         .compare(&simulation)
         .with_context(|| name.clone())?;
-    let subject = trial.subject.as_ref();
-    let stem = file
-        .file_stem()
-        .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned());
-    Ok(TrialComparison {
-        trial: name,
-        subject: subject.map_or(stem, |s| s.id.clone()),
-        group: subject.map_or_else(|| "unknown".to_owned(), |s| group_label(&s.group)),
-        model: model.name().to_owned(),
-        drive: prepared.drive,
-        registration: prepared.registration,
-        notes: prepared.notes,
-        stances: prepared.stances,
-        stance_index: prepared.stance_index,
-        instants: prepared.instants,
+    Ok(ComparisonDocument::new(
+        TrialIdentity::of(&name, trial),
+        &model,
+        &prepared,
         comparison,
-    })
+    ))
 }
 
 /// Runs the subcommand and returns its JSON.

@@ -2,12 +2,13 @@
 
 use std::path::PathBuf;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use clap::Args;
 use serde_json::json;
 use stancelab_core::geometry::footprint::{fit_footprint, FitOptions, PressureImage};
 use stancelab_core::geometry::{Side, SoleMesh};
 use stancelab_meshio::write_obj;
+use stancelab_trial::read_image_csv;
 
 use crate::io;
 
@@ -30,42 +31,13 @@ pub struct FootprintArgs {
 
 /// Fits and returns the fit as JSON.
 pub fn run(args: &FootprintArgs) -> Result<serde_json::Value> {
-    let text = String::from_utf8(io::read_bytes(&args.image)?)
-        .with_context(|| format!("{}: not UTF-8 text", args.image.display()))?;
-    let mut values = Vec::new();
-    let mut cols = 0;
-    let mut rows = 0;
-    for (line, row) in text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty())
-    {
-        let cells: Vec<f64> = row
-            .split(',')
-            .map(|c| match c.trim() {
-                "" => Ok(f64::NAN),
-                s => s.parse::<f64>(),
-            })
-            .collect::<Result<_, _>>()
-            .map_err(|e| anyhow::anyhow!("{} line {}: {e}", args.image.display(), line + 1))?;
-        if rows == 0 {
-            cols = cells.len();
-        } else if cells.len() != cols {
-            bail!(
-                "{} line {}: {} cells, expected {cols} like the first row",
-                args.image.display(),
-                line + 1,
-                cells.len()
-            );
-        }
-        values.extend(cells);
-        rows += 1;
-    }
+    let bytes = io::read_bytes(&args.image)?;
+    let csv = read_image_csv(&bytes, &args.image.display().to_string())?;
     let pitch = args.pitch_mm * 1e-3;
     let image = PressureImage {
-        values: &values,
-        rows,
-        cols,
+        values: &csv.values,
+        rows: csv.rows,
+        cols: csv.cols,
         pitch_row_m: pitch,
         pitch_col_m: pitch,
     };

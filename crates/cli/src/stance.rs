@@ -2,9 +2,8 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
-use glam::{DQuat, DVec2, DVec3};
 use serde::Serialize;
 use stancelab_core::gait::WalkingStance;
 use stancelab_core::geometry::ContactElements;
@@ -12,7 +11,7 @@ use stancelab_core::laws::{ContactModel, ElementProperties, RegionalModuli};
 use stancelab_core::solve::{
     simulate_load_driven, simulate_pose_driven, LoadDrivenOptions, LoadFrame, StanceResult,
 };
-use stancelab_core::Pose;
+use stancelab_trial::read_loads_csv;
 
 use crate::contact::{frames_out, FrameOut};
 use crate::io;
@@ -78,64 +77,10 @@ struct StanceOut {
     triangles: usize,
 }
 
-/// Parses a loads CSV into load frames with a flat start pose.
+/// Reads a loads CSV (`stancelab_trial::read_loads_csv`) into load frames with a flat start pose.
 fn read_loads(path: &Path) -> Result<Vec<LoadFrame>> {
-    let text = String::from_utf8(io::read_bytes(path)?)
-        .with_context(|| format!("{}: not UTF-8 text", path.display()))?;
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let Some((_, header)) = lines.next() else {
-        bail!(
-            "{}: empty; expected a header t,fz,cop_x,cop_y[,mtp_deg]",
-            path.display()
-        );
-    };
-    let names: Vec<String> = header
-        .split(',')
-        .map(|s| s.trim().to_ascii_lowercase())
-        .collect();
-    let col = |n: &str| names.iter().position(|x| x == n);
-    let (Some(ct), Some(cf), Some(cx), Some(cy)) =
-        (col("t"), col("fz"), col("cop_x"), col("cop_y"))
-    else {
-        bail!(
-            "{}: header must name t, fz, cop_x and cop_y (found {})",
-            path.display(),
-            names.join(",")
-        );
-    };
-    let cm = col("mtp_deg");
-    let mut frames = Vec::new();
-    for (line, text) in lines {
-        let fields: Vec<&str> = text.split(',').map(str::trim).collect();
-        let get = |c: usize, what: &str| -> Result<f64> {
-            let s = fields.get(c).copied().unwrap_or("");
-            s.parse::<f64>().map_err(|_| {
-                anyhow::anyhow!(
-                    "{} line {}: {what} `{s}` is not a number",
-                    path.display(),
-                    line + 1
-                )
-            })
-        };
-        let fz = get(cf, "fz")?;
-        frames.push(LoadFrame {
-            t_s: get(ct, "t")?,
-            vertical_force_n: fz,
-            cop_m: if fz > 0.0 {
-                DVec2::new(get(cx, "cop_x")?, get(cy, "cop_y")?)
-            } else {
-                DVec2::ZERO
-            },
-            start: Pose::at_rest(DVec3::new(0.0, 0.0, 0.01), DQuat::IDENTITY),
-            mtp_angle_rad: cm
-                .map(|c| get(c, "mtp_deg").map(f64::to_radians))
-                .transpose()?,
-        });
-    }
-    Ok(frames)
+    let bytes = io::read_bytes(path)?;
+    Ok(read_loads_csv(&bytes, &path.display().to_string())?)
 }
 
 /// Simulates and returns the stance result with the element count.

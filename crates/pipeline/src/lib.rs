@@ -10,13 +10,16 @@
 //!
 //! Pure Rust, no I/O; builds for `wasm32-unknown-unknown`.
 
+mod document;
 mod effects;
 mod error;
 mod markers;
 mod model;
 mod prepare;
 mod rasterise;
+mod summary;
 
+pub use document::{group_label, ComparisonDocument, TrialIdentity};
 pub use effects::{
     Effects, GeometryOffset, NonlinearStiffness, RegionalMultipliers, SensorBlur, SensorSaturation,
     ThicknessStiffness, ToeFlexion, NONLINEAR_REFERENCE_DEPTH_M,
@@ -25,6 +28,9 @@ pub use error::{Cause, PipelineError};
 pub use model::{ModelConfig, DEFAULT_STIFFNESS_PA_PER_M};
 pub use prepare::{prepare, Drive, PrepareOptions, PreparedTrial, Registration};
 pub use rasterise::{rasterise_stance, time_bracket};
+pub use summary::{
+    FootMarkerNames, MarkerSummary, PlateSummary, PressureSummary, SummaryError, TrialSummary,
+};
 
 use stancelab_compare::{CompareOptions, Comparison, MapSeries, StanceComparison};
 use stancelab_core::solve::{simulate_load_driven, LoadDrivenOptions, StanceResult};

@@ -104,13 +104,6 @@ fn sensor_grid(maps: &MapSeries, rec: &MeasuredPressure) -> SensorGrid {
     }
 }
 
-fn core_side(side: Option<stancelab_trial::Side>) -> Side {
-    match side {
-        Some(stancelab_trial::Side::Left) => Side::Left,
-        _ => Side::Right,
-    }
-}
-
 /// A flat foot with its heel at `heel_lab` heading along `anterior_lab`, 1 cm up.
 fn flat_pose(heel_lab: DVec2, anterior_lab: DVec2) -> Pose {
     let q = DQuat::from_rotation_z(anterior_lab.y.atan2(anterior_lab.x));
@@ -199,7 +192,7 @@ pub fn prepare(trial: &Trial, options: &PrepareOptions) -> Result<PreparedTrial,
     // The side: the subject's or the recording's, else the insole's outline (its toe box bulges
     // to the big toe), else the footprint's arch, else right.
     let side = match declared {
-        Some(s) => core_side(Some(s)),
+        Some(s) => s,
         None => match register_from_footprint(&measured, &stance, None) {
             Ok(r) => {
                 let (side, from) = match side_from_outline(&measured, &r.frame) {

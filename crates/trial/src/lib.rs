@@ -6,6 +6,8 @@
 //! - [`model`]: [`Trial`] and what it holds ([`Subject`], [`StanceEvents`], [`Provenance`]).
 //! - [`pressure`]: [`MeasuredPressure`] and its importers ([`import_pressure`]).
 //! - [`bundle`]: the single-file `.stlb` bundle ([`write_bundle`], [`read_bundle`]); layout in `BUNDLE.md`.
+//! - [`read`]: [`read_any`], the one reader of any supported file's bytes (pressure, bundle or kinetics).
+//! - [`tables`]: the loads CSV that drives a stance and the pressure-image CSV of footprint fitting.
 //! - [`kinetics`]: force plates and markers from OpenSim `.mot`/`.sto`/`.trc`/`.xml` and C3D
 //!   ([`kinetics::read_c3d`], [`kinetics::read_mot`], [`kinetics::read_trc`]).
 //!
@@ -30,6 +32,8 @@ pub mod error;
 pub mod kinetics;
 pub mod model;
 pub mod pressure;
+pub mod read;
+pub mod tables;
 
 pub use bundle::{read_bundle, write_bundle};
 pub use error::TrialError;
@@ -39,3 +43,7 @@ pub use pressure::{
     ImportOptions, MeasuredPressure, NpyOptions, PedarSensorMap, PressureFormat, PressureUnit,
     SensorLayout, SensorSite, DEFAULT_MAX_VALUES,
 };
+pub use read::{
+    add_kinetics, read_any, read_kinetics, FileKind, KineticsParts, PitchMm, ReadError, ReadOptions,
+};
+pub use tables::{read_image_csv, read_loads_csv, ImageCsv, TableError};

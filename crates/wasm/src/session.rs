@@ -5,14 +5,12 @@
 //! JavaScript face.
 
 use serde::Serialize;
-use stancelab_compare::{
-    Area, Instant, MidstanceMethod, PeakMethod, StanceComparison, StanceInstants, StanceInterval,
-};
+use stancelab_compare::{Area, Instant, MidstanceMethod, PeakMethod, StanceComparison};
 use stancelab_core::geometry::sole::FineRegion;
 use stancelab_pipeline::{
-    prepare, Drive, ModelConfig, PipelineError, PrepareOptions, PreparedTrial, Registration,
+    prepare, ComparisonDocument, ModelConfig, PipelineError, PrepareOptions, PreparedTrial,
+    TrialIdentity,
 };
-use stancelab_trial::SubjectGroup;
 use thiserror::Error;
 
 use crate::frames::{FrameSeries, MapStore, Which, SERIES_QUANTITIES};
@@ -89,15 +87,6 @@ pub const FINE_REGIONS: [FineRegion; 10] = [
     FineRegion::LesserToes,
 ];
 
-/// Seed 000's group labels, as `stancelab compare` writes them.
-fn group_label(group: &SubjectGroup) -> String {
-    match group {
-        SubjectGroup::Healthy => "HS".to_owned(),
-        SubjectGroup::DiabeticNeuropathic => "DNS".to_owned(),
-        SubjectGroup::Other(name) => name.clone(),
-    }
-}
-
 /// Seed 000's foot frame in the grid frame, for orienting maps and projecting the CoP.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FootAxes {
@@ -113,22 +102,6 @@ pub struct FootAxes {
     pub width_m: f64,
 }
 
-/// The document `stancelab compare --json` prints (crates/cli/src/compare.rs `TrialComparison`).
-#[derive(Serialize)]
-struct Results<'a> {
-    trial: &'a str,
-    subject: &'a str,
-    group: &'a str,
-    model: &'static str,
-    drive: Drive,
-    registration: Registration,
-    notes: &'a [String],
-    stances: &'a [StanceInterval],
-    stance_index: usize,
-    instants: &'a StanceInstants,
-    comparison: &'a StanceComparison,
-}
-
 /// How the instants were found, as `instantMethods()` returns it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct InstantMethods {
@@ -142,9 +115,7 @@ pub struct InstantMethods {
 #[derive(Debug)]
 pub struct SessionCore {
     /// The file name, subject id and group label `stancelab compare` reports.
-    file: String,
-    subject: String,
-    group: String,
+    identity: TrialIdentity,
     prepared: PreparedTrial,
     model: ModelConfig,
     comparison: StanceComparison,
@@ -170,17 +141,8 @@ impl SessionCore {
         let comparison = prepared.compare(&simulation)?;
         let mut maps = MapStore::new(&prepared.measured);
         maps.set_simulated(&simulation.simulated);
-        let stem = file
-            .rsplit(['/', '\\'])
-            .next()
-            .map(|name| name.rsplit_once('.').map_or(name, |(stem, _)| stem))
-            .filter(|stem| !stem.is_empty())
-            .unwrap_or(file);
-        let subject = trial.subject.as_ref();
         Ok(Self {
-            file: file.to_owned(),
-            subject: subject.map_or_else(|| stem.to_owned(), |s| s.id.clone()),
-            group: subject.map_or_else(|| "unknown".to_owned(), |s| group_label(&s.group)),
+            identity: TrialIdentity::of(file, trial),
             measured_series: FrameSeries::of(&prepared.measured, &prepared.grid),
             simulated_series: FrameSeries::of(&simulation.simulated, &prepared.grid),
             prepared,
@@ -375,20 +337,12 @@ impl SessionCore {
     /// # Errors
     /// [`SessionError::Json`] if serde cannot represent it (it always can).
     pub fn results_json(&self) -> Result<serde_json::Value, SessionError> {
-        let p = &self.prepared;
-        Ok(serde_json::to_value(Results {
-            trial: &self.file,
-            subject: &self.subject,
-            group: &self.group,
-            model: self.model.name(),
-            drive: p.drive,
-            registration: p.registration,
-            notes: &p.notes,
-            stances: &p.stances,
-            stance_index: p.stance_index,
-            instants: &p.instants,
-            comparison: &self.comparison,
-        })?)
+        Ok(serde_json::to_value(ComparisonDocument::new(
+            self.identity.clone(),
+            &self.model,
+            &self.prepared,
+            self.comparison.clone(),
+        ))?)
     }
 
     /// The comparison as JSON without its per-frame arrays (`time_s` and each area's series),

@@ -83,7 +83,7 @@ fn npy_needs_pitch_and_rate_and_then_reads_them() {
         pitch_mm: Some(stancelab_wasm::trial::PitchMm::RowCol([5.0, 7.0])),
         rate_hz: Some(100.0),
         units: Some("kPa".to_owned()),
-        foot: None,
+        ..TrialOptions::default()
     };
     let info = Trial::read(&bytes, "maps.npy", &options).unwrap().summary();
     let p = &info.pressure[0];

@@ -1,6 +1,8 @@
 //! Reading bundles, with every length checked against the bytes actually present.
 
-use super::{align8, ArrayEntry, BundleHeader, Dtype, FORMAT_MAJOR, MAGIC, PREAMBLE_BYTES};
+use super::{
+    align8, ArrayEntry, BundleHeader, Dtype, PressureEntry, FORMAT_MAJOR, MAGIC, PREAMBLE_BYTES,
+};
 use crate::error::TrialError;
 use crate::model::Trial;
 use crate::pressure::MeasuredPressure;
@@ -23,6 +25,41 @@ fn u32_at(bytes: &[u8], offset: usize) -> Option<u32> {
 
 /// [`read_bundle`] with a file name for the messages.
 pub(crate) fn read_bundle_named(bytes: &[u8], file: &str) -> Result<Trial, TrialError> {
+    let json = read_preamble(bytes, file)?;
+    let header: BundleHeader = serde_json::from_slice(json).map_err(|error| {
+        TrialError::malformed(file, format!("the JSON header does not parse: {error}"))
+    })?;
+    let data = bytes
+        .get(align8(PREAMBLE_BYTES + json.len()).min(bytes.len())..)
+        .unwrap_or_default();
+    let mut pressure = Vec::with_capacity(header.pressure.len().min(1024));
+    for (index, entry) in header.pressure.iter().enumerate() {
+        pressure.push(read_pressure(entry, index, &header.arrays, data, file)?);
+    }
+    let force_plates = header
+        .force_plates
+        .iter()
+        .map(|plate| plate.read(&header.arrays, data, file))
+        .collect::<Result<Vec<_>, _>>()?;
+    let markers = header
+        .markers
+        .as_ref()
+        .map(|markers| markers.read(&header.arrays, data, file))
+        .transpose()?;
+    let trial = Trial {
+        subject: header.subject,
+        pressure,
+        force_plates,
+        markers,
+        events: header.events,
+        provenance: header.provenance,
+    };
+    trial.validate()?;
+    Ok(trial)
+}
+
+/// Checks the 16-byte preamble (magic, version, JSON length) and returns the JSON header's bytes.
+fn read_preamble<'a>(bytes: &'a [u8], file: &str) -> Result<&'a [u8], TrialError> {
     if bytes.len() < PREAMBLE_BYTES {
         if !bytes.is_empty()
             && !MAGIC.starts_with(bytes.get(..bytes.len().min(4)).unwrap_or_default())
@@ -66,7 +103,7 @@ pub(crate) fn read_bundle_named(bytes: &[u8], file: &str) -> Result<Trial, Trial
     let json_end = usize::try_from(json_length)
         .ok()
         .and_then(|length| PREAMBLE_BYTES.checked_add(length));
-    let json = json_end
+    json_end
         .and_then(|end| bytes.get(PREAMBLE_BYTES..end))
         .ok_or_else(|| {
             TrialError::truncated(
@@ -77,82 +114,62 @@ pub(crate) fn read_bundle_named(bytes: &[u8], file: &str) -> Result<Trial, Trial
                     bytes.len()
                 ),
             )
-        })?;
-    let header: BundleHeader = serde_json::from_slice(json).map_err(|error| {
-        TrialError::malformed(file, format!("the JSON header does not parse: {error}"))
-    })?;
-    let data = bytes
-        .get(align8(PREAMBLE_BYTES + json.len()).min(bytes.len())..)
-        .unwrap_or_default();
+        })
+}
 
-    let mut pressure = Vec::with_capacity(header.pressure.len().min(1024));
-    for (index, entry) in header.pressure.iter().enumerate() {
-        let shape = &entry.header;
-        let frames_shape = [shape.frames as u64, shape.rows as u64, shape.cols as u64];
-        let frames = array(
-            &header.arrays,
-            entry.frames_array,
-            Dtype::F32,
-            &frames_shape,
-            data,
-            file,
-        )?;
-        let mask = array(
-            &header.arrays,
-            entry.mask_array,
-            Dtype::U8,
-            &frames_shape[1..],
-            data,
-            file,
-        )?;
-        let mask = mask
-            .iter()
-            .map(|&byte| match byte {
-                0 => Ok(false),
-                1 => Ok(true),
-                other => Err(TrialError::malformed(
-                    file,
-                    format!("pressure {index} mask holds {other}; masks are 0 or 1"),
-                )),
-            })
-            .collect::<Result<Vec<bool>, _>>()?;
-        let frames_pa = frames
-            .chunks_exact(4)
-            .map(|chunk| f32::from_le_bytes([chunk[0], chunk[1], chunk[2], chunk[3]]))
-            .collect();
-        pressure.push(MeasuredPressure {
-            rows: shape.rows,
-            cols: shape.cols,
-            layout: shape.layout.clone(),
-            placement: shape.placement,
-            rate_hz: shape.rate_hz,
-            start_time_s: shape.start_time_s,
-            frames_pa,
-            mask,
-            original_units: shape.original_units.clone(),
-            foot: shape.foot,
-        });
-    }
-    let force_plates = header
-        .force_plates
+/// Pressure recording `index` from its directory entries.
+fn read_pressure(
+    entry: &PressureEntry,
+    index: usize,
+    arrays: &[ArrayEntry],
+    data: &[u8],
+    file: &str,
+) -> Result<MeasuredPressure, TrialError> {
+    let shape = &entry.header;
+    let frames_shape = [shape.frames as u64, shape.rows as u64, shape.cols as u64];
+    let frames = array(
+        arrays,
+        entry.frames_array,
+        Dtype::F32,
+        &frames_shape,
+        data,
+        file,
+    )?;
+    let mask = array(
+        arrays,
+        entry.mask_array,
+        Dtype::U8,
+        &frames_shape[1..],
+        data,
+        file,
+    )?;
+    let mask = mask
         .iter()
-        .map(|plate| plate.read(&header.arrays, data, file))
-        .collect::<Result<Vec<_>, _>>()?;
-    let markers = header
-        .markers
-        .as_ref()
-        .map(|markers| markers.read(&header.arrays, data, file))
-        .transpose()?;
-    let trial = Trial {
-        subject: header.subject,
-        pressure,
-        force_plates,
-        markers,
-        events: header.events,
-        provenance: header.provenance,
-    };
-    trial.validate()?;
-    Ok(trial)
+        .map(|&byte| match byte {
+            0 => Ok(false),
+            1 => Ok(true),
+            other => Err(TrialError::malformed(
+                file,
+                format!("pressure {index} mask holds {other}; masks are 0 or 1"),
+            )),
+        })
+        .collect::<Result<Vec<bool>, _>>()?;
+    let frames_pa = frames
+        .chunks_exact(4)
+        .map(|chunk| f32::from_le_bytes([chunk[0], chunk[1], chunk[2], chunk[3]]))
+        .collect();
+    Ok(MeasuredPressure {
+        rows: shape.rows,
+        cols: shape.cols,
+        layout: shape.layout.clone(),
+        placement: shape.placement,
+        rate_hz: shape.rate_hz,
+        start_time_s: shape.start_time_s,
+        frames_pa,
+        mask,
+        original_units: shape.original_units.clone(),
+        foot: shape.foot,
+    })
 }
 
 /// The bytes of directory entry `index`, checked: it exists, has the expected dtype and shape, is 8-byte aligned,

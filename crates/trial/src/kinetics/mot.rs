@@ -17,45 +17,13 @@ use super::{y_up_to_z_up, ForcePlate, KineticsError, TimeSeriesTable, UNLOADED_B
 pub fn read_mot(bytes: &[u8], file: &str) -> Result<TimeSeriesTable, KineticsError> {
     let text = decode(bytes);
     let mut lines = numbered_lines(&text);
-    let mut title = String::new();
-    let mut in_degrees = false;
-    let mut n_rows: Option<(usize, usize)> = None;
-    let mut n_columns: Option<(usize, usize)> = None;
-    let mut ended = false;
-    for (number, line) in lines.by_ref() {
-        let line = line.trim();
-        if line.eq_ignore_ascii_case("endheader") {
-            ended = true;
-            break;
-        }
-        let Some((key, value)) = line.split_once('=') else {
-            if number == 1 {
-                title = line.to_owned();
-            }
-            continue;
-        };
-        let value = value.trim();
-        let count = || {
-            value.parse::<usize>().map_err(|_| KineticsError::BadLine {
-                file: file.to_owned(),
-                line: number,
-                detail: format!("`{key}={value}` must be a whole number"),
-            })
-        };
-        match key.trim() {
-            "nRows" => n_rows = Some((count()?, number)),
-            "nColumns" => n_columns = Some((count()?, number)),
-            "inDegrees" => in_degrees = value.eq_ignore_ascii_case("yes"),
-            _ => {}
-        }
-    }
-    if !ended {
-        return Err(KineticsError::Missing {
-            file: file.to_owned(),
-            what: "the `endheader` line".to_owned(),
-            hint: "OpenSim .mot/.sto files end their header with a line `endheader`".to_owned(),
-        });
-    }
+    let header = read_header(&mut lines, file)?;
+    let (title, in_degrees, n_rows, n_columns) = (
+        header.title,
+        header.in_degrees,
+        header.n_rows,
+        header.n_columns,
+    );
     let Some((label_line, labels)) = lines.find(|(_, l)| !l.trim().is_empty()) else {
         return Err(KineticsError::Missing {
             file: file.to_owned(),
@@ -99,8 +67,87 @@ pub fn read_mot(bytes: &[u8], file: &str) -> Result<TimeSeriesTable, KineticsErr
         }
     }
     let names: Vec<String> = labels.iter().skip(1).map(|l| (*l).to_owned()).collect();
+    let (time_s, columns) = read_rows(lines, file, &labels)?;
+    if let Some((n, line)) = n_rows {
+        if n != time_s.len() {
+            return Err(KineticsError::Truncated {
+                file: file.to_owned(),
+                detail: format!(
+                    "nRows={n} (line {line}) but {} data rows were found",
+                    time_s.len()
+                ),
+            });
+        }
+    }
+    Ok(TimeSeriesTable {
+        title,
+        in_degrees,
+        names,
+        time_s,
+        columns,
+    })
+}
+
+/// The header's title (line 1), `inDegrees`, and `nRows`/`nColumns` with their lines.
+struct MotHeader {
+    title: String,
+    in_degrees: bool,
+    n_rows: Option<(usize, usize)>,
+    n_columns: Option<(usize, usize)>,
+}
+
+/// Reads the header up to and including `endheader`.
+fn read_header<'a>(
+    lines: &mut impl Iterator<Item = (usize, &'a str)>,
+    file: &str,
+) -> Result<MotHeader, KineticsError> {
+    let mut header = MotHeader {
+        title: String::new(),
+        in_degrees: false,
+        n_rows: None,
+        n_columns: None,
+    };
+    for (number, line) in lines.by_ref() {
+        let line = line.trim();
+        if line.eq_ignore_ascii_case("endheader") {
+            return Ok(header);
+        }
+        let Some((key, value)) = line.split_once('=') else {
+            if number == 1 {
+                header.title = line.to_owned();
+            }
+            continue;
+        };
+        let value = value.trim();
+        let count = || {
+            value.parse::<usize>().map_err(|_| KineticsError::BadLine {
+                file: file.to_owned(),
+                line: number,
+                detail: format!("`{key}={value}` must be a whole number"),
+            })
+        };
+        match key.trim() {
+            "nRows" => header.n_rows = Some((count()?, number)),
+            "nColumns" => header.n_columns = Some((count()?, number)),
+            "inDegrees" => header.in_degrees = value.eq_ignore_ascii_case("yes"),
+            _ => {}
+        }
+    }
+    Err(KineticsError::Missing {
+        file: file.to_owned(),
+        what: "the `endheader` line".to_owned(),
+        hint: "OpenSim .mot/.sto files end their header with a line `endheader`".to_owned(),
+    })
+}
+
+/// Reads the data rows: the time column and one column per label after `time`.
+fn read_rows<'a>(
+    lines: impl Iterator<Item = (usize, &'a str)>,
+    file: &str,
+    labels: &[&str],
+) -> Result<(Vec<f64>, Vec<Vec<f64>>), KineticsError> {
     let mut time_s = Vec::new();
-    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); labels.len().saturating_sub(1)];
     for (number, line) in lines {
         if line.trim().is_empty() {
             continue;
@@ -131,24 +178,7 @@ pub fn read_mot(bytes: &[u8], file: &str) -> Result<TimeSeriesTable, KineticsErr
             }
         }
     }
-    if let Some((n, line)) = n_rows {
-        if n != time_s.len() {
-            return Err(KineticsError::Truncated {
-                file: file.to_owned(),
-                detail: format!(
-                    "nRows={n} (line {line}) but {} data rows were found",
-                    time_s.len()
-                ),
-            });
-        }
-    }
-    Ok(TimeSeriesTable {
-        title,
-        in_degrees,
-        names,
-        time_s,
-        columns,
-    })
+    Ok((time_s, columns))
 }
 
 /// The force plates of an OpenSim ground reaction table (from [`read_mot`]): one per `<stem>force_vx` column,

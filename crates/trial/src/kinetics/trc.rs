@@ -100,56 +100,12 @@ pub fn read_trc(bytes: &[u8], file: &str) -> Result<Markers, KineticsError> {
         .next()
         .ok_or_else(|| missing("the X1 Y1 Z1 ... line", header_hint))?;
 
-    let expected_fields = 2 + 3 * names.len();
     let mut positions_m = Vec::new();
     let mut t0_s = None;
     let mut frames = 0usize;
     for (line, row) in lines {
-        let fields: Vec<&str> = if row.contains('\t') {
-            row.split('\t').collect()
-        } else {
-            row.split_whitespace().collect()
-        };
-        if fields.len() < expected_fields
-            || fields
-                .iter()
-                .skip(expected_fields)
-                .any(|f| !f.trim().is_empty())
-        {
-            return Err(KineticsError::BadLine {
-                file: file.to_owned(),
-                line,
-                detail: format!(
-                    "{} fields, expected {expected_fields} (frame, time and x, y, z of {} markers; \
-                     leave a gap's fields empty)",
-                    fields.len(),
-                    names.len()
-                ),
-            });
-        }
-        let time = parse_number(fields.get(1).copied().unwrap_or(""), file, line, &|| {
-            "the Time column".to_owned()
-        })?;
+        let time = read_row(row, line, file, &names, scale_m, &mut positions_m)?;
         t0_s.get_or_insert(time);
-        for (m, xyz) in fields
-            .get(2..expected_fields)
-            .unwrap_or(&[])
-            .chunks_exact(3)
-            .enumerate()
-        {
-            let mut p = [0.0; 3];
-            for (axis, field) in xyz.iter().enumerate() {
-                p[axis] = if field.trim().is_empty() {
-                    f64::NAN
-                } else {
-                    scale_m
-                        * parse_number(field, file, line, &|| {
-                            format!("{} of marker `{}`", ["X", "Y", "Z"][axis], names[m])
-                        })?
-                };
-            }
-            positions_m.push(y_up_to_z_up(p));
-        }
         frames += 1;
     }
     if let Some(claimed) = claimed_frames {
@@ -168,4 +124,62 @@ pub fn read_trc(bytes: &[u8], file: &str) -> Result<Markers, KineticsError> {
         names,
         positions_m,
     })
+}
+
+/// Reads one data row (`frame time x1 y1 z1 ...`, a gap's fields empty) into `positions_m`
+/// (m, z-up lab) and returns its time, s.
+fn read_row(
+    row: &str,
+    line: usize,
+    file: &str,
+    names: &[String],
+    scale_m: f64,
+    positions_m: &mut Vec<[f64; 3]>,
+) -> Result<f64, KineticsError> {
+    let expected_fields = 2 + 3 * names.len();
+    let fields: Vec<&str> = if row.contains('\t') {
+        row.split('\t').collect()
+    } else {
+        row.split_whitespace().collect()
+    };
+    if fields.len() < expected_fields
+        || fields
+            .iter()
+            .skip(expected_fields)
+            .any(|f| !f.trim().is_empty())
+    {
+        return Err(KineticsError::BadLine {
+            file: file.to_owned(),
+            line,
+            detail: format!(
+                "{} fields, expected {expected_fields} (frame, time and x, y, z of {} markers; \
+                 leave a gap's fields empty)",
+                fields.len(),
+                names.len()
+            ),
+        });
+    }
+    let time = parse_number(fields.get(1).copied().unwrap_or(""), file, line, &|| {
+        "the Time column".to_owned()
+    })?;
+    for (m, xyz) in fields
+        .get(2..expected_fields)
+        .unwrap_or(&[])
+        .chunks_exact(3)
+        .enumerate()
+    {
+        let mut p = [0.0; 3];
+        for (axis, field) in xyz.iter().enumerate() {
+            p[axis] = if field.trim().is_empty() {
+                f64::NAN
+            } else {
+                scale_m
+                    * parse_number(field, file, line, &|| {
+                        format!("{} of marker `{}`", ["X", "Y", "Z"][axis], names[m])
+                    })?
+            };
+        }
+        positions_m.push(y_up_to_z_up(p));
+    }
+    Ok(time)
 }

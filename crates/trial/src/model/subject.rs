@@ -4,15 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::TrialError;
 
-/// Which foot.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Side {
-    /// Left foot.
-    Left,
-    /// Right foot.
-    Right,
-}
+pub use stancelab_core::geometry::Side;
 
 /// The population a subject belongs to (seed 000_fd93c816cbd773c1.txt, section 2.1: healthy subjects (HS) and
 /// diabetic neuropathic subjects (DNS) are compared).

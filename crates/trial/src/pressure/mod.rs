@@ -41,6 +41,20 @@ pub enum PressureFormat {
     Bundle,
 }
 
+impl PressureFormat {
+    /// The name `stancelab info` prints and `trial.info()` returns as `format`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::TekscanAsf => "tekscan_asf",
+            Self::PedarAsc => "pedar_asc",
+            Self::Npy => "npy",
+            Self::StancelabCsv => "stancelab_csv",
+            Self::Bundle => "stancelab_bundle",
+        }
+    }
+}
+
 /// What a NumPy array does not say about itself. Lengths in m, rate in Hz.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NpyOptions {

@@ -101,8 +101,58 @@ pub(crate) fn import_npy(
         });
     }
 
-    let pa_per_unit = npy.units.pa_per_unit();
-    let mut frames_pa = Vec::with_capacity(count);
+    let shape = Shape { frames, rows, cols };
+    let (frames_pa, mask) = read_values(data, &header, &shape, npy.units.pa_per_unit(), file)?;
+
+    let recording = MeasuredPressure {
+        rows,
+        cols,
+        layout: SensorLayout::Grid {
+            row_pitch_m: npy.row_pitch_m,
+            col_pitch_m: npy.col_pitch_m,
+            sensor_area_m2: npy
+                .sensor_area_m2
+                .unwrap_or(npy.row_pitch_m * npy.col_pitch_m),
+        },
+        placement: GridPlacement::unplaced(npy.anterior),
+        rate_hz: npy.rate_hz,
+        start_time_s: 0.0,
+        frames_pa,
+        mask,
+        original_units: npy.units.symbol().to_owned(),
+        foot: options.foot,
+    };
+    recording.validate()?;
+    let mut provenance = Provenance::new(file, "npy");
+    provenance
+        .notes
+        .push("pitch, sampling rate and units supplied by the caller (NpyOptions)".to_owned());
+    Ok(Trial {
+        pressure: vec![recording],
+        provenance: vec![provenance],
+        ..Trial::default()
+    })
+}
+
+/// The array's shape as frames x rows x cols.
+struct Shape {
+    frames: usize,
+    rows: usize,
+    cols: usize,
+}
+
+/// Reads every value in Pa (frames x rows x cols, C order whatever the file's order) and the
+/// mask (NaN cells of the first frame, the same in every frame).
+fn read_values(
+    data: &[u8],
+    header: &Header,
+    shape: &Shape,
+    pa_per_unit: f64,
+    file: &str,
+) -> Result<(Vec<f32>, Vec<bool>), TrialError> {
+    let Shape { frames, rows, cols } = *shape;
+    let cells = rows * cols;
+    let mut frames_pa = Vec::with_capacity(frames * cells);
     let mut mask = vec![true; cells];
     for frame in 0..frames {
         for cell in 0..cells {
@@ -142,35 +192,7 @@ pub(crate) fn import_npy(
             });
         }
     }
-
-    let recording = MeasuredPressure {
-        rows,
-        cols,
-        layout: SensorLayout::Grid {
-            row_pitch_m: npy.row_pitch_m,
-            col_pitch_m: npy.col_pitch_m,
-            sensor_area_m2: npy
-                .sensor_area_m2
-                .unwrap_or(npy.row_pitch_m * npy.col_pitch_m),
-        },
-        placement: GridPlacement::unplaced(npy.anterior),
-        rate_hz: npy.rate_hz,
-        start_time_s: 0.0,
-        frames_pa,
-        mask,
-        original_units: npy.units.symbol().to_owned(),
-        foot: options.foot,
-    };
-    recording.validate()?;
-    let mut provenance = Provenance::new(file, "npy");
-    provenance
-        .notes
-        .push("pitch, sampling rate and units supplied by the caller (NpyOptions)".to_owned());
-    Ok(Trial {
-        pressure: vec![recording],
-        provenance: vec![provenance],
-        ..Trial::default()
-    })
+    Ok((frames_pa, mask))
 }
 
 /// Splits the file into the header dict text and the data, checking magic, version and lengths.

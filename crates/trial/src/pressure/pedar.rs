@@ -8,7 +8,9 @@
 //! a 1 x N unmapped sensor list.
 
 use super::geometry::{AnteriorDirection, GridPlacement, SensorLayout};
-use super::text::{check_size, numbered_lines, reserve_bound, text_of};
+use super::text::{
+    check_header_size, check_size, numbered_lines, reserve_bound, text_of, ClockError, FrameClock,
+};
 use super::units::PressureUnit;
 use super::{ImportOptions, MeasuredPressure};
 use crate::error::TrialError;
@@ -36,109 +38,194 @@ fn listed_sensors(line: &str, key: &str) -> Option<usize> {
     )
 }
 
-/// Imports a pedar ASCII export. See the module documentation for the layout.
-pub(crate) fn import_pedar(
-    bytes: &[u8],
-    file: &str,
-    options: &ImportOptions,
-) -> Result<Trial, TrialError> {
-    let text = text_of(bytes);
-    let mut lines = numbered_lines(&text);
-    let mut period_s = None;
-    let mut rate_hz = None;
-    let mut total_s = None;
-    let mut unit: Option<(usize, String)> = None;
-    let (mut left_count, mut right_count) = (None, None);
-    let mut metadata = Vec::new();
-    let mut columns = None;
-    let mut last_line = 0;
+/// What the header says: frame period, unit, sensors per foot, the frames it promises.
+struct PedarHeader {
+    period_s: f64,
+    unit: PressureUnit,
+    unit_text: String,
+    left: usize,
+    right: usize,
+    claimed_frames: Option<f64>,
+    metadata: Vec<(String, String)>,
+}
+
+impl PedarHeader {
+    fn sensors(&self) -> usize {
+        self.left + self.right
+    }
+}
+
+/// The header lines gathered up to the `time[secs] 1 2 ...` column header.
+#[derive(Default)]
+struct HeaderLines {
+    period_s: Option<f64>,
+    rate_hz: Option<f64>,
+    total_s: Option<f64>,
+    unit: Option<(usize, String)>,
+    left_count: Option<usize>,
+    right_count: Option<usize>,
+    metadata: Vec<(String, String)>,
+    columns: Option<usize>,
+    last_line: usize,
+}
+
+/// Gathers the header lines up to and including the column header.
+fn gather_header<'a>(lines: &mut impl Iterator<Item = (usize, &'a str)>) -> HeaderLines {
+    let mut h = HeaderLines::default();
     for (line_number, line) in lines.by_ref() {
-        last_line = line_number;
+        h.last_line = line_number;
         let trimmed = line.trim();
         if trimmed.starts_with("time") && trimmed.contains("[secs]") && !trimmed.contains(':') {
-            columns = Some(trimmed.split_whitespace().count());
+            h.columns = Some(trimmed.split_whitespace().count());
             break;
         }
-        period_s = period_s.or(number_after(line, "time per frame [secs]:"));
-        rate_hz = rate_hz.or(number_after(line, "scanning rate [Hz]:"));
-        total_s = total_s.or(number_after(line, "total time [secs]:"));
-        left_count = left_count.or(listed_sensors(line, "left insole:"));
-        right_count = right_count.or(listed_sensors(line, "right insole:"));
+        h.period_s = h.period_s.or(number_after(line, "time per frame [secs]:"));
+        h.rate_hz = h.rate_hz.or(number_after(line, "scanning rate [Hz]:"));
+        h.total_s = h.total_s.or(number_after(line, "total time [secs]:"));
+        h.left_count = h.left_count.or(listed_sensors(line, "left insole:"));
+        h.right_count = h.right_count.or(listed_sensors(line, "right insole:"));
         if let Some(rest) = trimmed.strip_prefix("pressure values in") {
-            unit = Some((line_number, rest.trim().to_owned()));
+            h.unit = Some((line_number, rest.trim().to_owned()));
         }
         for key in ["file name:", "sensor type:"] {
             if let Some(rest) = trimmed.strip_prefix(key) {
-                metadata.push((key.trim_end_matches(':').to_owned(), rest.trim().to_owned()));
+                let key = key.trim_end_matches(':').to_owned();
+                h.metadata.push((key, rest.trim().to_owned()));
             }
         }
     }
-    let Some(columns) = columns else {
-        return Err(TrialError::truncated(
-            file,
-            last_line,
-            "no `time[secs] 1 2 ...` column header line",
-        ));
+    h
+}
+
+/// Reads the header and checks it: a column header, a frame period, a unit, sensor columns
+/// that split into the two insoles, and a size within `limit`.
+fn read_header<'a>(
+    lines: &mut impl Iterator<Item = (usize, &'a str)>,
+    file: &str,
+    limit: u64,
+) -> Result<(PedarHeader, usize), TrialError> {
+    let h = gather_header(lines);
+    let last_line = h.last_line;
+    let Some(columns) = h.columns else {
+        let detail = "no `time[secs] 1 2 ...` column header line";
+        return Err(TrialError::truncated(file, last_line, detail));
     };
-    let period_s = period_s
-        .or(rate_hz.map(|rate| 1.0 / rate))
-        .filter(|period| *period > 0.0)
-        .ok_or_else(|| TrialError::MissingHeaderKey {
-            file: file.to_owned(),
-            key: "time per frame [secs]:".to_owned(),
-            hint: "export the pedar ASCII file with its header".to_owned(),
-        })?;
-    let (unit_line, unit_text) = unit.ok_or_else(|| TrialError::MissingHeaderKey {
+    let missing = |key: &str| TrialError::MissingHeaderKey {
         file: file.to_owned(),
-        key: "pressure values in".to_owned(),
+        key: key.to_owned(),
         hint: "export the pedar ASCII file with its header".to_owned(),
-    })?;
+    };
+    let period_s = h
+        .period_s
+        .or(h.rate_hz.map(|rate| 1.0 / rate))
+        .filter(|period| *period > 0.0)
+        .ok_or_else(|| missing("time per frame [secs]:"))?;
+    let (unit_line, unit_text) = h.unit.ok_or_else(|| missing("pressure values in"))?;
     let unit = PressureUnit::parse_or_error(&unit_text, file, unit_line)?;
     let sensors = columns.saturating_sub(1);
-    let left = left_count.unwrap_or(sensors / 2);
-    let right = right_count.unwrap_or(sensors.saturating_sub(left));
+    let left = h.left_count.unwrap_or(sensors / 2);
+    let right = h.right_count.unwrap_or(sensors.saturating_sub(left));
     if left == 0 || right == 0 || left + right != sensors {
         return Err(TrialError::malformed(
             file,
             format!("line {last_line}: the column header has {sensors} sensor columns but the mask lists {left} left + {right} right sensors"),
         ));
     }
-    let limit = options.max_values;
-    check_size(file, 1, sensors as u64, limit, "sensor columns")?;
     // total time / time per frame: the number of frames the header promises (22.280 s / 0.02 s = 1114).
-    let claimed_frames = total_s
+    let claimed_frames = h
+        .total_s
         .map(|total| (total / period_s).round())
         .filter(|frames| *frames >= 1.0);
-    if let Some(frames) = claimed_frames {
-        let frames = if frames < u64::MAX as f64 {
+    let claimed_whole = claimed_frames.map(|frames| {
+        if frames < u64::MAX as f64 {
             frames as u64
         } else {
             u64::MAX
-        };
-        check_size(
-            file,
-            frames,
-            sensors as u64,
-            limit,
-            "total time / time per frame in the header",
-        )?;
-    }
+        }
+    });
+    let claimed = "total time / time per frame in the header";
+    check_header_size(
+        file,
+        sensors,
+        claimed_whole,
+        limit,
+        "sensor columns",
+        claimed,
+    )?;
+    let header = PedarHeader {
+        period_s,
+        unit,
+        unit_text,
+        left,
+        right,
+        claimed_frames,
+        metadata: h.metadata,
+    };
+    Ok((header, last_line))
+}
 
-    let capacity = reserve_bound(
-        (claimed_frames.unwrap_or(0.0) as u64).saturating_mul(sensors as u64),
-        text.len(),
-    );
-    let mut left_values: Vec<f32> = Vec::with_capacity(capacity / 2);
-    let mut right_values: Vec<f32> = Vec::with_capacity(capacity / 2);
-    let mut start_time_s = 0.0;
-    let mut frames = 0_usize;
-    let pa_per_unit = unit.pa_per_unit();
+/// Each foot's values, the first frame's time, the frames read and the last line.
+struct PedarFrames {
+    left: Vec<f32>,
+    right: Vec<f32>,
+    start_time_s: f64,
+    frames: usize,
+    last_line: usize,
+}
+
+/// Reads one frame line's sensor values (after its time) into the two feet.
+fn read_sensors<'a>(
+    fields: impl Iterator<Item = &'a str>,
+    header: &PedarHeader,
+    out: &mut PedarFrames,
+    bad_number: impl Fn(usize, &str) -> TrialError,
+) -> Result<usize, TrialError> {
+    let (sensors, pa_per_unit) = (header.sensors(), header.unit.pa_per_unit());
+    let mut cells = 0;
+    for text in fields {
+        cells += 1;
+        if cells > sensors {
+            continue; // counted, reported by the caller
+        }
+        let value = text
+            .parse::<f64>()
+            .ok()
+            .filter(|value| value.is_finite())
+            .ok_or_else(|| bad_number(cells, text))?;
+        let target = if cells <= header.left {
+            &mut out.left
+        } else {
+            &mut out.right
+        };
+        target.push((value * pa_per_unit) as f32);
+    }
+    Ok(cells)
+}
+
+/// Reads the frame lines: a time at the header's period, then every sensor of both feet.
+fn read_frames<'a>(
+    lines: impl Iterator<Item = (usize, &'a str)>,
+    header: &PedarHeader,
+    file: &str,
+    (capacity, limit, last_line): (usize, u64, usize),
+) -> Result<PedarFrames, TrialError> {
+    let sensors = header.sensors();
+    let mut out = PedarFrames {
+        left: Vec::with_capacity(capacity / 2),
+        right: Vec::with_capacity(capacity / 2),
+        start_time_s: 0.0,
+        frames: 0,
+        last_line,
+    };
+    let period_s = header.period_s;
+    let mut clock = FrameClock::new(period_s);
     for (line_number, line) in lines {
-        last_line = line_number;
+        out.last_line = line_number;
         if line.trim().is_empty() {
             continue;
         }
-        frames += 1;
+        out.frames += 1;
+        let frames = out.frames;
         check_size(
             file,
             frames as u64,
@@ -147,7 +234,6 @@ pub(crate) fn import_pedar(
             "frames found in the data",
         )?;
         let mut fields = line.split_whitespace();
-        let mut cells = 0;
         let time_text = fields.next().unwrap_or_default();
         let bad_number = |cell: usize, text: &str| TrialError::BadNumber {
             file: file.to_owned(),
@@ -157,39 +243,18 @@ pub(crate) fn import_pedar(
             text: text.to_owned(),
             hint: "",
         };
-        let time_s = time_text
-            .parse::<f64>()
-            .ok()
-            .filter(|time| time.is_finite())
-            .ok_or_else(|| bad_number(0, time_text))?;
-        if frames == 1 {
-            start_time_s = time_s;
-        }
-        let expected_s = start_time_s + (frames - 1) as f64 * period_s;
-        if (time_s - expected_s).abs() > 0.5 * period_s {
-            return Err(TrialError::BadTiming {
-                file: file.to_owned(),
-                line: line_number,
-                detail: format!("frame {frames} is at {time_s} s, expected {expected_s:.5} s at {period_s} s per frame"),
-            });
-        }
-        for text in fields {
-            cells += 1;
-            if cells > sensors {
-                continue; // counted, reported below
+        match clock.tick(frames - 1, time_text) {
+            Ok(_) => {}
+            Err(ClockError::NotANumber) => return Err(bad_number(0, time_text)),
+            Err(ClockError::Off { time_s, expected_s }) => {
+                return Err(TrialError::BadTiming {
+                    file: file.to_owned(),
+                    line: line_number,
+                    detail: format!("frame {frames} is at {time_s} s, expected {expected_s:.5} s at {period_s} s per frame"),
+                })
             }
-            let value = text
-                .parse::<f64>()
-                .ok()
-                .filter(|value| value.is_finite())
-                .ok_or_else(|| bad_number(cells, text))?;
-            let target = if cells <= left {
-                &mut left_values
-            } else {
-                &mut right_values
-            };
-            target.push((value * pa_per_unit) as f32);
         }
+        let cells = read_sensors(fields, header, &mut out, bad_number)?;
         if cells != sensors {
             return Err(TrialError::FrameCellCount {
                 file: file.to_owned(),
@@ -202,14 +267,61 @@ pub(crate) fn import_pedar(
             });
         }
     }
-    if frames == 0 {
-        return Err(TrialError::truncated(
-            file,
-            last_line,
-            "no frames after the column header",
-        ));
+    out.start_time_s = clock.start_time_s;
+    Ok(out)
+}
+
+/// Each foot's layout: the map's sites, or unmapped sensor lists (with a note saying so).
+fn layouts(
+    header: &PedarHeader,
+    options: &ImportOptions,
+    file: &str,
+    provenance: &mut Provenance,
+) -> Result<[SensorLayout; 2], TrialError> {
+    let (left, right) = (header.left, header.right);
+    match &options.pedar_map {
+        Some(map) => {
+            if map.left.len() != left || map.right.len() != right {
+                return Err(TrialError::malformed(
+                    file,
+                    format!("the sensor map has {} left and {} right sensors but the file has {left} and {right}", map.left.len(), map.right.len()),
+                ));
+            }
+            Ok([
+                SensorLayout::Sites(map.left.clone()),
+                SensorLayout::Sites(map.right.clone()),
+            ])
+        }
+        None => {
+            provenance.notes.push(format!(
+                "imported without a pedar sensor map: each foot is a 1 x {left} sensor list with unknown positions and areas; total force, centroids and regional analysis need a PedarSensorMap (ImportOptions::pedar_map)"
+            ));
+            Ok([SensorLayout::Unmapped, SensorLayout::Unmapped])
+        }
     }
-    if let Some(claimed) = claimed_frames {
+}
+
+/// Imports a pedar ASCII export. See the module documentation for the layout.
+pub(crate) fn import_pedar(
+    bytes: &[u8],
+    file: &str,
+    options: &ImportOptions,
+) -> Result<Trial, TrialError> {
+    let text = text_of(bytes);
+    let mut lines = numbered_lines(&text);
+    let limit = options.max_values;
+    let (header, last_line) = read_header(&mut lines, file, limit)?;
+    let capacity = reserve_bound(
+        (header.claimed_frames.unwrap_or(0.0) as u64).saturating_mul(header.sensors() as u64),
+        text.len(),
+    );
+    let data = read_frames(lines, &header, file, (capacity, limit, last_line))?;
+    let (frames, last_line) = (data.frames, data.last_line);
+    if frames == 0 {
+        let detail = "no frames after the column header";
+        return Err(TrialError::truncated(file, last_line, detail));
+    }
+    if let Some(claimed) = header.claimed_frames {
         if claimed != frames as f64 {
             return Err(TrialError::truncated(
                 file,
@@ -218,49 +330,28 @@ pub(crate) fn import_pedar(
             ));
         }
     }
-
     let mut provenance = Provenance::new(file, "pedar-asc");
-    for (key, value) in metadata {
-        provenance.metadata.insert(key, value);
+    for (key, value) in &header.metadata {
+        provenance.metadata.insert(key.clone(), value.clone());
     }
-    let layouts = match &options.pedar_map {
-        Some(map) => {
-            if map.left.len() != left || map.right.len() != right {
-                return Err(TrialError::malformed(
-                    file,
-                    format!("the sensor map has {} left and {} right sensors but the file has {left} and {right}", map.left.len(), map.right.len()),
-                ));
-            }
-            [
-                SensorLayout::Sites(map.left.clone()),
-                SensorLayout::Sites(map.right.clone()),
-            ]
-        }
-        None => {
-            provenance.notes.push(format!(
-                "imported without a pedar sensor map: each foot is a 1 x {left} sensor list with unknown positions and areas; total force, centroids and regional analysis need a PedarSensorMap (ImportOptions::pedar_map)"
-            ));
-            [SensorLayout::Unmapped, SensorLayout::Unmapped]
-        }
-    };
-    let [left_layout, right_layout] = layouts;
+    let [left_layout, right_layout] = layouts(&header, options, file, &mut provenance)?;
     let recording =
         |cols: usize, layout: SensorLayout, frames_pa: Vec<f32>, foot: Side| MeasuredPressure {
             rows: 1,
             cols,
             layout,
             placement: GridPlacement::unplaced(AnteriorDirection::PlusY),
-            rate_hz: 1.0 / period_s,
-            start_time_s,
+            rate_hz: 1.0 / header.period_s,
+            start_time_s: data.start_time_s,
             frames_pa,
             mask: vec![true; cols],
-            original_units: unit_text.clone(),
+            original_units: header.unit_text.clone(),
             foot: Some(foot),
         };
     Ok(Trial {
         pressure: vec![
-            recording(left, left_layout, left_values, Side::Left),
-            recording(right, right_layout, right_values, Side::Right),
+            recording(header.left, left_layout, data.left, Side::Left),
+            recording(header.right, right_layout, data.right, Side::Right),
         ],
         provenance: vec![provenance],
         ..Trial::default()

@@ -80,42 +80,7 @@ impl PedarSensorMap {
                     ),
                 ));
             }
-            let number = |index: usize| -> Result<f64, TrialError> {
-                let text = fields.get(index).copied().unwrap_or_default();
-                text.parse::<f64>()
-                    .ok()
-                    .filter(|value| value.is_finite())
-                    .ok_or_else(|| TrialError::BadNumber {
-                        file: file.to_owned(),
-                        line: line_number,
-                        frame: 0,
-                        cell: index,
-                        text: text.to_owned(),
-                        hint: "",
-                    })
-            };
-            let sensor = fields
-                .first()
-                .and_then(|text| text.parse::<usize>().ok())
-                .filter(|n| (1..=MAX_SENSORS).contains(n));
-            let Some(sensor) = sensor else {
-                return Err(TrialError::malformed(
-                    file,
-                    format!("line {line_number}: sensor number must be a whole number from 1 to {MAX_SENSORS}"),
-                ));
-            };
-            let (x_mm, y_mm, area_mm2) = (number(1)?, number(2)?, number(3)?);
-            if area_mm2 <= 0.0 {
-                return Err(TrialError::malformed(
-                    file,
-                    format!("line {line_number}: area_mm2 must be positive"),
-                ));
-            }
-            let site = SensorSite {
-                x_m: x_mm * 1e-3,
-                y_m: y_mm * 1e-3,
-                area_m2: area_mm2 * 1e-6,
-            };
+            let (sensor, site) = read_site(&fields, line_number, file)?;
             let target = match fields.get(4).map(|foot| foot.to_ascii_lowercase()) {
                 None => &mut left,
                 Some(foot) if foot == "left" => &mut left,
@@ -165,4 +130,51 @@ impl PedarSensorMap {
         }
         Ok(Self { left, right })
     }
+}
+
+/// One map line's sensor number and site (position m, area m2).
+fn read_site(
+    fields: &[&str],
+    line_number: usize,
+    file: &str,
+) -> Result<(usize, SensorSite), TrialError> {
+    let number = |index: usize| -> Result<f64, TrialError> {
+        let text = fields.get(index).copied().unwrap_or_default();
+        text.parse::<f64>()
+            .ok()
+            .filter(|value| value.is_finite())
+            .ok_or_else(|| TrialError::BadNumber {
+                file: file.to_owned(),
+                line: line_number,
+                frame: 0,
+                cell: index,
+                text: text.to_owned(),
+                hint: "",
+            })
+    };
+    let sensor = fields
+        .first()
+        .and_then(|text| text.parse::<usize>().ok())
+        .filter(|n| (1..=MAX_SENSORS).contains(n));
+    let Some(sensor) = sensor else {
+        return Err(TrialError::malformed(
+            file,
+            format!(
+                "line {line_number}: sensor number must be a whole number from 1 to {MAX_SENSORS}"
+            ),
+        ));
+    };
+    let (x_mm, y_mm, area_mm2) = (number(1)?, number(2)?, number(3)?);
+    if area_mm2 <= 0.0 {
+        return Err(TrialError::malformed(
+            file,
+            format!("line {line_number}: area_mm2 must be positive"),
+        ));
+    }
+    let site = SensorSite {
+        x_m: x_mm * 1e-3,
+        y_m: y_mm * 1e-3,
+        area_m2: area_mm2 * 1e-6,
+    };
+    Ok((sensor, site))
 }

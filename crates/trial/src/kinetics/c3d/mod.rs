@@ -92,6 +92,50 @@ struct Header {
 /// the end of the file, inconsistent counts (`POINT:USED` vs the header, analog words not a multiple of
 /// `ANALOG:USED`), unknown units, or unsupported force plate types (1, 4+).
 pub fn read_c3d(bytes: &[u8], file: &str) -> Result<C3dTrial, KineticsError> {
+    let (words, params) = open_sections(bytes, file)?;
+    let header = read_header(file, words, &params)?;
+    let layout = frame_layout(bytes.len(), file, &header, &params)?;
+    let (to_lab, metres) = lab_frame(file, &params)?;
+    let t0_s = header.first_frame.saturating_sub(1) as f64 / header.rate_hz;
+    let analog_rate_hz = params
+        .scalar("ANALOG", "RATE")
+        .filter(|r| r.is_finite() && *r > 0.0)
+        .unwrap_or(header.rate_hz * layout.per_channel as f64);
+    let scaling = AnalogScaling::of(&params, layout.analog_count)?;
+    let (positions_m, values) = read_frames(words, &header, &layout, &scaling, (to_lab, metres));
+    let analog_count = layout.analog_count;
+    let pad = |mut v: Vec<String>, n: usize| {
+        v.resize(n, String::new());
+        v
+    };
+    let analog = AnalogChannels {
+        rate_hz: analog_rate_hz,
+        t0_s,
+        labels: pad(params.strings_continued("ANALOG", "LABELS"), analog_count),
+        units: pad(params.strings_continued("ANALOG", "UNITS"), analog_count),
+        values,
+    };
+    let mut names = params.strings_continued("POINT", "LABELS");
+    names.truncate(header.points);
+    for k in names.len()..header.points {
+        names.push(format!("point {}", k + 1));
+    }
+    let markers = Markers {
+        rate_hz: header.rate_hz,
+        t0_s,
+        names,
+        positions_m,
+    };
+    let force_plates = plates::force_plates(&params, &analog, layout.per_channel, metres, to_lab)?;
+    Ok(C3dTrial {
+        markers,
+        force_plates,
+        analog,
+    })
+}
+
+/// Checks the header block and the parameter section's start, then parses the parameters.
+fn open_sections<'a>(bytes: &'a [u8], file: &str) -> Result<(Words<'a>, Params), KineticsError> {
     let bad = |location: &str, detail: String| KineticsError::BadC3d {
         file: file.to_owned(),
         location: location.to_owned(),
@@ -148,8 +192,32 @@ pub fn read_c3d(bytes: &[u8], file: &str) -> Result<C3dTrial, KineticsError> {
         )));
     }
     let params = params::parse(file, words, param_at + 4, param_end)?;
-    let header = read_header(file, words, &params)?;
+    Ok((words, params))
+}
 
+/// How a frame of the data section is laid out.
+struct FrameLayout {
+    /// Floats (a negative `POINT:SCALE`) rather than 16-bit integers.
+    float: bool,
+    /// Bytes per word: 4 or 2.
+    word: usize,
+    /// Analog channels.
+    analog_count: usize,
+    /// Analog samples per channel per frame.
+    per_channel: usize,
+    /// Words per frame: 4 per point, then the analog samples.
+    frame_words: usize,
+    /// Byte offset of the first frame.
+    data_at: usize,
+}
+
+/// The data section's layout, checked against `ANALOG:USED` and the file's length.
+fn frame_layout(
+    len: usize,
+    file: &str,
+    header: &Header,
+    params: &Params,
+) -> Result<FrameLayout, KineticsError> {
     let float = header.scale < 0.0;
     let word = if float { 4 } else { 2 };
     let analog_count = match params.scalar("ANALOG", "USED") {
@@ -179,23 +247,39 @@ pub fn read_c3d(bytes: &[u8], file: &str) -> Result<C3dTrial, KineticsError> {
         .checked_mul(frame_words * word)
         .and_then(|n| n.checked_add(data_at));
     match needed {
-        Some(end) if end <= bytes.len() => {}
+        Some(end) if end <= len => {}
         _ => {
-            return Err(truncated(format!(
-                "{} frames of {} points and {} analog values need {} bytes from byte {data_at}, the file has {}",
-                header.frames,
-                header.points,
-                header.analog_per_frame,
-                header.frames as u128 * (frame_words * word) as u128,
-                bytes.len()
-            )))
+            return Err(KineticsError::Truncated {
+                file: file.to_owned(),
+                detail: format!(
+                    "{} frames of {} points and {} analog values need {} bytes from byte {data_at}, the file has {len}",
+                    header.frames,
+                    header.points,
+                    header.analog_per_frame,
+                    header.frames as u128 * (frame_words * word) as u128,
+                ),
+            })
         }
     }
+    Ok(FrameLayout {
+        float,
+        word,
+        analog_count,
+        per_channel,
+        frame_words,
+        data_at,
+    })
+}
 
+/// A point in the file's axes and units to the z-up lab.
+type ToLab = fn([f64; 3]) -> [f64; 3];
+
+/// The rotation into the z-up lab (`POINT:Y_SCREEN`) and metres per length unit (`POINT:UNITS`).
+fn lab_frame(file: &str, params: &Params) -> Result<(ToLab, f64), KineticsError> {
     let y_screen = params
         .string("POINT", "Y_SCREEN")
         .map(|s| s.to_ascii_uppercase());
-    let to_lab: fn([f64; 3]) -> [f64; 3] = match y_screen.as_deref() {
+    let to_lab: ToLab = match y_screen.as_deref() {
         None | Some("") | Some("+Z") => |v| v,
         Some("+Y") => y_up_to_z_up,
         Some(other) => {
@@ -216,31 +300,56 @@ pub fn read_c3d(bytes: &[u8], file: &str) -> Result<C3dTrial, KineticsError> {
         units: units.clone(),
         accepted: LENGTH_UNITS,
     })?;
+    Ok((to_lab, metres))
+}
 
-    let t0_s = header.first_frame.saturating_sub(1) as f64 / header.rate_hz;
+/// `(raw - ANALOG:OFFSET) * ANALOG:SCALE * ANALOG:GEN_SCALE` per channel; `ANALOG:FORMAT
+/// UNSIGNED` words read as 0..65535.
+struct AnalogScaling {
+    scales: Vec<f64>,
+    offsets: Vec<f64>,
+    gen_scale: f64,
+    unsigned: bool,
+}
+
+impl AnalogScaling {
+    fn of(params: &Params, analog_count: usize) -> Result<Self, KineticsError> {
+        let (scales, offsets) = if analog_count > 0 {
+            (
+                params.require_numbers("ANALOG", "SCALE", analog_count)?,
+                params
+                    .numbers("ANALOG", "OFFSET")
+                    .unwrap_or_else(|| vec![0.0; analog_count]),
+            )
+        } else {
+            (Vec::new(), Vec::new())
+        };
+        Ok(Self {
+            scales,
+            offsets,
+            gen_scale: params.scalar("ANALOG", "GEN_SCALE").unwrap_or(1.0),
+            unsigned: params
+                .string("ANALOG", "FORMAT")
+                .is_some_and(|f| f.eq_ignore_ascii_case("UNSIGNED")),
+        })
+    }
+}
+
+/// Reads every frame: point positions (lab, m; NaN where the residual word marks a point
+/// invalid) and analog values, row-major samples x channels.
+fn read_frames(
+    words: Words<'_>,
+    header: &Header,
+    layout: &FrameLayout,
+    scaling: &AnalogScaling,
+    (to_lab, metres): (ToLab, f64),
+) -> (Vec<[f64; 3]>, Vec<f64>) {
+    let (float, word, analog_count) = (layout.float, layout.word, layout.analog_count);
     let point_scale = header.scale.abs();
     let mut positions_m = Vec::with_capacity(header.frames * header.points);
-    let analog_rate_hz = params
-        .scalar("ANALOG", "RATE")
-        .filter(|r| r.is_finite() && *r > 0.0)
-        .unwrap_or(header.rate_hz * per_channel as f64);
-    let gen_scale = params.scalar("ANALOG", "GEN_SCALE").unwrap_or(1.0);
-    let (scales, offsets) = if analog_count > 0 {
-        (
-            params.require_numbers("ANALOG", "SCALE", analog_count)?,
-            params
-                .numbers("ANALOG", "OFFSET")
-                .unwrap_or_else(|| vec![0.0; analog_count]),
-        )
-    } else {
-        (Vec::new(), Vec::new())
-    };
-    let unsigned = params
-        .string("ANALOG", "FORMAT")
-        .is_some_and(|f| f.eq_ignore_ascii_case("UNSIGNED"));
-    let mut values = Vec::with_capacity(header.frames * per_channel * analog_count);
+    let mut values = Vec::with_capacity(header.frames * layout.per_channel * analog_count);
     for frame in 0..header.frames {
-        let at = data_at + frame * frame_words * word;
+        let at = layout.data_at + frame * layout.frame_words * word;
         let read = |k: usize| -> f64 {
             let o = at + k * word;
             let v = if float {
@@ -263,45 +372,19 @@ pub fn read_c3d(bytes: &[u8], file: &str) -> Result<C3dTrial, KineticsError> {
                 ])
             });
         }
-        for k in 0..per_channel * analog_count {
+        for k in 0..layout.per_channel * analog_count {
             let c = k % analog_count;
             let mut raw = read(4 * header.points + k);
-            let mut offset = offsets.get(c).copied().unwrap_or(0.0);
-            if unsigned && !float {
+            let mut offset = scaling.offsets.get(c).copied().unwrap_or(0.0);
+            if scaling.unsigned && !float {
                 raw = raw.rem_euclid(65536.0);
                 offset = offset.rem_euclid(65536.0);
             }
-            values.push((raw - offset) * scales.get(c).copied().unwrap_or(1.0) * gen_scale);
+            let scale = scaling.scales.get(c).copied().unwrap_or(1.0);
+            values.push((raw - offset) * scale * scaling.gen_scale);
         }
     }
-    let pad = |mut v: Vec<String>, n: usize| {
-        v.resize(n, String::new());
-        v
-    };
-    let analog = AnalogChannels {
-        rate_hz: analog_rate_hz,
-        t0_s,
-        labels: pad(params.strings_continued("ANALOG", "LABELS"), analog_count),
-        units: pad(params.strings_continued("ANALOG", "UNITS"), analog_count),
-        values,
-    };
-    let mut names = params.strings_continued("POINT", "LABELS");
-    names.truncate(header.points);
-    for k in names.len()..header.points {
-        names.push(format!("point {}", k + 1));
-    }
-    let markers = Markers {
-        rate_hz: header.rate_hz,
-        t0_s,
-        names,
-        positions_m,
-    };
-    let force_plates = plates::force_plates(&params, &analog, per_channel, metres, to_lab)?;
-    Ok(C3dTrial {
-        markers,
-        force_plates,
-        analog,
-    })
+    (positions_m, values)
 }
 
 /// True when a point's fourth word marks it invalid: the word is a signed 16-bit integer (camera mask in the

@@ -178,71 +178,10 @@ pub(super) fn force_plates(
                 format!("{per_plate} channels per plate; TYPE-{kind} needs {needed}"),
             ));
         }
-        let mut columns = Vec::with_capacity(needed);
-        for j in 0..needed {
-            let c = channels.get(plate * per_plate + j).copied().unwrap_or(0.0);
-            if !(c >= 1.0 && c <= analog.labels.len() as f64) {
-                return Err(params.error(
-                    G,
-                    "CHANNEL",
-                    format!(
-                        "plate {} channel {} is analog channel {c}; the file has 1 to {}",
-                        plate + 1,
-                        j + 1,
-                        analog.labels.len()
-                    ),
-                ));
-            }
-            columns.push(c as usize - 1);
-        }
-        let corner = |k: usize| -> Vec3 {
-            let at = |a: usize| {
-                corners
-                    .get(12 * plate + 3 * k + a)
-                    .copied()
-                    .unwrap_or(f64::NAN)
-            };
-            to_lab(scale([at(0), at(1), at(2)], metres_per_unit))
-        };
-        let corners_m = [corner(0), corner(1), corner(2), corner(3)];
-        let frame = Frame::from_corners(&corners_m).ok_or_else(|| {
-            params.error(
-                G,
-                "CORNERS",
-                format!("plate {} corners are degenerate", plate + 1),
-            )
-        })?;
-        let origin =
-            |a: usize| origins.get(3 * plate + a).copied().unwrap_or(f64::NAN) * metres_per_unit;
-        let mut origin_m = [origin(0), origin(1), origin(2)];
-        // The surface lies above the measurement origin, and plate z points down, so ORIGIN z is normally
-        // negative. Some writers store it positive (the Qualisys samples' readme says so); like Visual3D, flip.
-        if origin_m[2] > 0.0 {
-            origin_m = if kind == 2 {
-                scale(origin_m, -1.0)
-            } else {
-                [origin_m[0], origin_m[1], -origin_m[2]]
-            };
-        }
-        let unit_of = |c: usize| analog.units.get(c).map(String::as_str).unwrap_or("");
-        let unknown = |c: usize, quantity: &'static str, accepted: &'static str| {
-            KineticsError::UnknownUnits {
-                file: params.file.clone(),
-                location: format!("parameter ANALOG:UNITS of channel {}", c + 1),
-                quantity,
-                units: unit_of(c).to_owned(),
-                accepted,
-            }
-        };
-        let mut factors = Vec::with_capacity(needed);
-        for (j, &c) in columns.iter().enumerate() {
-            factors.push(if kind == 2 && j >= 3 {
-                moment_scale(unit_of(c), metres_per_unit)
-                    .ok_or_else(|| unknown(c, "moment", "N.mm, Nmm, ntmm, N.cm, N.m, Nm, V"))?
-            } else {
-                force_scale(unit_of(c)).ok_or_else(|| unknown(c, "force", "N, nt, kN, V"))?
-            });
-        }
+        let columns = plate_columns(params, plate, (per_plate, needed), &channels, analog)?;
+        let (corners_m, frame) = plate_corners(params, plate, &corners, metres_per_unit, to_lab)?;
+        let origin_m = plate_origin(&origins, plate, kind, metres_per_unit);
+        let factors = channel_factors(params, kind, &columns, analog, metres_per_unit)?;
         let offsets: Vec<f64> = columns
             .iter()
             .map(|&c| baseline.map_or(0.0, |range| mean_of(c, range)))
@@ -257,6 +196,109 @@ pub(super) fn force_plates(
         ));
     }
     Ok(plates)
+}
+
+/// The 0-based analog columns of plate `plate`'s first `needed` of `per_plate` channels.
+fn plate_columns(
+    params: &Params,
+    plate: usize,
+    (per_plate, needed): (usize, usize),
+    channels: &[f64],
+    analog: &AnalogChannels,
+) -> Result<Vec<usize>, KineticsError> {
+    let mut columns = Vec::with_capacity(needed);
+    for j in 0..needed {
+        let c = channels.get(plate * per_plate + j).copied().unwrap_or(0.0);
+        if !(c >= 1.0 && c <= analog.labels.len() as f64) {
+            return Err(params.error(
+                "FORCE_PLATFORM",
+                "CHANNEL",
+                format!(
+                    "plate {} channel {} is analog channel {c}; the file has 1 to {}",
+                    plate + 1,
+                    j + 1,
+                    analog.labels.len()
+                ),
+            ));
+        }
+        columns.push(c as usize - 1);
+    }
+    Ok(columns)
+}
+
+/// Plate `plate`'s corners in the lab (m) and its axes.
+fn plate_corners(
+    params: &Params,
+    plate: usize,
+    corners: &[f64],
+    metres_per_unit: f64,
+    to_lab: fn(Vec3) -> Vec3,
+) -> Result<([Vec3; 4], Frame), KineticsError> {
+    let corner = |k: usize| -> Vec3 {
+        let at = |a: usize| {
+            corners
+                .get(12 * plate + 3 * k + a)
+                .copied()
+                .unwrap_or(f64::NAN)
+        };
+        to_lab(scale([at(0), at(1), at(2)], metres_per_unit))
+    };
+    let corners_m = [corner(0), corner(1), corner(2), corner(3)];
+    let frame = Frame::from_corners(&corners_m).ok_or_else(|| {
+        params.error(
+            "FORCE_PLATFORM",
+            "CORNERS",
+            format!("plate {} corners are degenerate", plate + 1),
+        )
+    })?;
+    Ok((corners_m, frame))
+}
+
+/// Plate `plate`'s measurement origin in plate axes, m, with its z below the surface.
+fn plate_origin(origins: &[f64], plate: usize, kind: i64, metres_per_unit: f64) -> Vec3 {
+    let origin =
+        |a: usize| origins.get(3 * plate + a).copied().unwrap_or(f64::NAN) * metres_per_unit;
+    let origin_m = [origin(0), origin(1), origin(2)];
+    // The surface lies above the measurement origin, and plate z points down, so ORIGIN z is normally
+    // negative. Some writers store it positive (the Qualisys samples' readme says so); like Visual3D, flip.
+    if origin_m[2] > 0.0 {
+        if kind == 2 {
+            scale(origin_m, -1.0)
+        } else {
+            [origin_m[0], origin_m[1], -origin_m[2]]
+        }
+    } else {
+        origin_m
+    }
+}
+
+/// Per channel, the factor from its `ANALOG:UNITS` to N (forces) or N m (TYPE-2 moments).
+fn channel_factors(
+    params: &Params,
+    kind: i64,
+    columns: &[usize],
+    analog: &AnalogChannels,
+    metres_per_unit: f64,
+) -> Result<Vec<f64>, KineticsError> {
+    let unit_of = |c: usize| analog.units.get(c).map(String::as_str).unwrap_or("");
+    let unknown =
+        |c: usize, quantity: &'static str, accepted: &'static str| KineticsError::UnknownUnits {
+            file: params.file.clone(),
+            location: format!("parameter ANALOG:UNITS of channel {}", c + 1),
+            quantity,
+            units: unit_of(c).to_owned(),
+            accepted,
+        };
+    let mut factors = Vec::with_capacity(columns.len());
+    for (j, &c) in columns.iter().enumerate() {
+        factors.push(if kind == 2 && j >= 3 {
+            moment_scale(unit_of(c), metres_per_unit)
+                .ok_or_else(|| unknown(c, "moment", "N.mm, Nmm, ntmm, N.cm, N.m, Nm, V"))?
+        } else {
+            force_scale(unit_of(c)).ok_or_else(|| unknown(c, "force", "N, nt, kN, V"))?
+        });
+    }
+    Ok(factors)
 }
 
 /// Force and moment about the measurement origin in plate axes (N, N m) from one sample's channels.
