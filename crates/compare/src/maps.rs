@@ -3,7 +3,8 @@
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use stancelab_core::raster::SensorGrid;
-use stancelab_trial::{MeasuredPressure, SensorLayout};
+use stancelab_trial::pressure::frames;
+use stancelab_trial::MeasuredPressure;
 
 use crate::CompareError;
 
@@ -75,12 +76,7 @@ impl MapSeries {
     /// [`CompareError::NotAGrid`] for a sensor list; the recording's own validation errors.
     pub fn from_measured(recording: &MeasuredPressure) -> Result<Self, CompareError> {
         recording.validate()?;
-        let SensorLayout::Grid {
-            row_pitch_m,
-            col_pitch_m,
-            sensor_area_m2,
-        } = recording.layout
-        else {
+        let Some((row_pitch_m, col_pitch_m, sensor_area_m2)) = recording.layout.grid_m() else {
             return Err(CompareError::NotAGrid);
         };
         Ok(Self {
@@ -158,19 +154,19 @@ impl MapSeries {
     /// Cells per frame.
     #[must_use]
     pub fn cells(&self) -> usize {
-        self.rows.saturating_mul(self.cols)
+        frames::cells_per_frame(self.rows, self.cols)
     }
 
     /// Number of frames.
     #[must_use]
     pub fn frame_count(&self) -> usize {
-        self.frames_pa.len().checked_div(self.cells()).unwrap_or(0)
+        frames::frame_count(self.frames_pa.len(), self.cells())
     }
 
     /// Time of frame `frame`, s.
     #[must_use]
     pub fn time_s(&self, frame: usize) -> f64 {
-        self.start_time_s + frame as f64 / self.rate_hz
+        frames::frame_time_s(self.start_time_s, self.rate_hz, frame)
     }
 
     /// Frame `frame`, Pa, rows x cols row-major.
@@ -178,12 +174,10 @@ impl MapSeries {
     /// # Errors
     /// [`CompareError::Frame`] past the end.
     pub fn frame(&self, frame: usize) -> Result<&[f64], CompareError> {
-        let cells = self.cells();
-        let frames = self.frame_count();
-        frame
-            .checked_mul(cells)
-            .and_then(|start| self.frames_pa.get(start..start.checked_add(cells)?))
-            .ok_or(CompareError::Frame { frame, frames })
+        frames::frame_slice(&self.frames_pa, self.cells(), frame).ok_or(CompareError::Frame {
+            frame,
+            frames: self.frame_count(),
+        })
     }
 
     /// Grid-frame centre of cell `cell` (row-major), m.

@@ -3,6 +3,8 @@
 
 use thiserror::Error;
 
+use crate::pressure::PRESSURE_FORMATS;
+
 /// Anything that stops a trial from being imported, checked, bundled or unbundled.
 ///
 /// `file` is the name hint the caller passed (a file name, or a description such as "upload").
@@ -10,7 +12,7 @@ use thiserror::Error;
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum TrialError {
     /// Neither the name nor the first bytes say which format this is.
-    #[error("{file}: cannot tell the pressure format from the name or the first bytes; supported are Tekscan .asf, Novel pedar .asc, NumPy .npy, stancelab pressure .csv and .stlb bundles (or set ImportOptions::format)")]
+    #[error("{file}: cannot tell the pressure format from the name or the first bytes; supported are {PRESSURE_FORMATS} (or set ImportOptions::format)")]
     UnknownFormat {
         /// File name hint.
         file: String,

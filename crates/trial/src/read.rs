@@ -12,12 +12,9 @@ use crate::kinetics::{grf_force_plates, read_c3d, read_mot, read_trc, KineticsEr
 use crate::model::{Provenance, Side, Trial};
 use crate::pressure::{
     detect_format, import_pressure, AnteriorDirection, ImportOptions, NpyOptions, PressureFormat,
-    PressureUnit,
+    PressureUnit, SUPPORTED_FORMATS,
 };
 use crate::TrialError;
-
-/// The formats [`read_any`] reads, as its unknown-format message lists them.
-pub const SUPPORTED_FORMATS: &str = ".asf (Tekscan), .asc (pedar), .npy, .csv (stancelab), .stlb, .mot/.sto (OpenSim GRF), .trc, .c3d";
 
 /// Why a file could not be read into a trial, or a second file not added to one.
 #[derive(Clone, Debug, Error, PartialEq)]

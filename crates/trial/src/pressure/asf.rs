@@ -16,8 +16,7 @@
 
 use super::geometry::{AnteriorDirection, GridPlacement, SensorLayout};
 use super::text::{
-    check_header_size, check_size, number_and_unit, numbered_lines, reserve_bound, text_of,
-    HeaderMap,
+    check_header_size, check_size, number_and_unit, numbered_lines, reserve_bound, HeaderMap,
 };
 use super::units::{
     metres_per, square_metres_per, PressureUnit, AREA_UNITS_ACCEPTED, LENGTH_UNITS_ACCEPTED,
@@ -183,12 +182,11 @@ fn read_grid(header: &HeaderMap<'_>) -> Result<AsfGrid, TrialError> {
 
 /// Imports an F-Scan ASCII export. See the module documentation for the layout.
 pub(crate) fn import_asf(
-    bytes: &[u8],
+    text: &str,
     file: &str,
     options: &ImportOptions,
 ) -> Result<Trial, TrialError> {
-    let text = text_of(bytes);
-    let mut lines = numbered_lines(&text);
+    let mut lines = numbered_lines(text);
     let (header, comments) = read_header(&mut lines, file)?;
     let grid = read_grid(&header)?;
     let cells = grid.rows.saturating_mul(grid.cols);

@@ -26,8 +26,7 @@ use std::fmt::Write as _;
 
 use super::geometry::{AnteriorDirection, GridPlacement, SensorLayout};
 use super::text::{
-    check_header_size, check_size, numbered_lines, reserve_bound, text_of, ClockError, FrameClock,
-    HeaderMap,
+    check_header_size, check_size, numbered_lines, reserve_bound, ClockError, FrameClock, HeaderMap,
 };
 use super::units::PressureUnit;
 use super::{ImportOptions, MeasuredPressure};
@@ -47,12 +46,7 @@ const VERSION: u32 = 1;
 /// [`TrialError::Invalid`] for a recording that fails [`MeasuredPressure::validate`] or is not a grid.
 pub fn write_pressure_csv(recording: &MeasuredPressure) -> Result<String, TrialError> {
     recording.validate()?;
-    let SensorLayout::Grid {
-        row_pitch_m,
-        col_pitch_m,
-        sensor_area_m2,
-    } = recording.layout
-    else {
+    let Some((row_pitch_m, col_pitch_m, sensor_area_m2)) = recording.layout.grid_m() else {
         return Err(TrialError::invalid(
             "pressure recording",
             "only grid layouts can be written as CSV",
@@ -438,12 +432,11 @@ fn check_frames_and_start(
 
 /// Imports a stancelab pressure CSV. See the module documentation for the layout.
 pub(crate) fn import_csv(
-    bytes: &[u8],
+    text: &str,
     file: &str,
     options: &ImportOptions,
 ) -> Result<Trial, TrialError> {
-    let text = text_of(bytes);
-    let (header, data_lines, last_line) = split_sections(&text, file);
+    let (header, data_lines, last_line) = split_sections(text, file);
     let grid = read_grid(&header)?;
     let cells = grid.rows.saturating_mul(grid.cols);
     let limit = options.max_values;

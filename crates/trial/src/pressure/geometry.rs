@@ -48,18 +48,26 @@ impl SensorLayout {
         }
     }
 
-    /// Row pitch (mm), column pitch (mm) and sensor area (mm2) of a grid, as people read them;
-    /// `None` for site lists and unmapped sensors.
+    /// Row pitch (m), column pitch (m) and sensor area (m2) of a grid; `None` for site lists and
+    /// unmapped sensors.
     #[must_use]
-    pub fn grid_mm(&self) -> Option<(f64, f64, f64)> {
-        match self {
+    pub fn grid_m(&self) -> Option<(f64, f64, f64)> {
+        match *self {
             Self::Grid {
                 row_pitch_m,
                 col_pitch_m,
                 sensor_area_m2,
-            } => Some((row_pitch_m * 1e3, col_pitch_m * 1e3, sensor_area_m2 * 1e6)),
+            } => Some((row_pitch_m, col_pitch_m, sensor_area_m2)),
             _ => None,
         }
+    }
+
+    /// Row pitch (mm), column pitch (mm) and sensor area (mm2) of a grid, as people read them;
+    /// `None` for site lists and unmapped sensors.
+    #[must_use]
+    pub fn grid_mm(&self) -> Option<(f64, f64, f64)> {
+        self.grid_m()
+            .map(|(row, col, area)| (row * 1e3, col * 1e3, area * 1e6))
     }
 
     /// Area of cell `cell` (row-major index), m2; `None` for an unmapped list or an index past a site list.

@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::frames;
 use super::geometry::{GridPlacement, SensorLayout};
 use crate::error::TrialError;
 use crate::model::Side;
@@ -49,13 +50,13 @@ impl MeasuredPressure {
     /// Cells per frame, `rows x cols`.
     #[must_use]
     pub fn cells(&self) -> usize {
-        self.rows.saturating_mul(self.cols)
+        frames::cells_per_frame(self.rows, self.cols)
     }
 
     /// Number of frames (0 when the grid is empty).
     #[must_use]
     pub fn frame_count(&self) -> usize {
-        self.frames_pa.len().checked_div(self.cells()).unwrap_or(0)
+        frames::frame_count(self.frames_pa.len(), self.cells())
     }
 
     /// Number of masked cells (outside the outline).
@@ -67,15 +68,13 @@ impl MeasuredPressure {
     /// The pressures of frame `frame` (0-based), Pa, rows x cols row-major; `None` past the end.
     #[must_use]
     pub fn frame(&self, frame: usize) -> Option<&[f32]> {
-        let cells = self.cells();
-        let start = frame.checked_mul(cells)?;
-        self.frames_pa.get(start..start.checked_add(cells)?)
+        frames::frame_slice(&self.frames_pa, self.cells(), frame)
     }
 
     /// Time of frame `frame` (0-based), s.
     #[must_use]
     pub fn time_s(&self, frame: usize) -> f64 {
-        self.start_time_s + frame as f64 / self.rate_hz
+        frames::frame_time_s(self.start_time_s, self.rate_hz, frame)
     }
 
     /// The frame nearest to `time_s`, or `None` if `time_s` lies more than half a frame outside the recording.

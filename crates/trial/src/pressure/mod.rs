@@ -5,6 +5,7 @@
 
 mod asf;
 mod csv;
+pub mod frames;
 mod geometry;
 mod measured;
 mod npy;
@@ -25,6 +26,15 @@ use crate::model::{Side, Trial};
 
 /// The largest `frames x cells` an importer allocates by default: 2^28 values (1 GiB of f32).
 pub const DEFAULT_MAX_VALUES: u64 = 1 << 28;
+
+/// The pressure formats, as [`TrialError::UnknownFormat`] lists them.
+pub const PRESSURE_FORMATS: &str =
+    "Tekscan .asf, Novel pedar .asc, NumPy .npy, stancelab pressure .csv and .stlb bundles";
+
+/// Every format [`crate::read_any`] reads (pressure and kinetics), as its unknown-format
+/// message lists them; kept beside [`PressureFormat`] so that a new format is listed where it
+/// is added.
+pub const SUPPORTED_FORMATS: &str = ".asf (Tekscan), .asc (pedar), .npy, .csv (stancelab), .stlb, .mot/.sto (OpenSim GRF), .trc, .c3d";
 
 /// A pressure file format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -120,10 +130,10 @@ pub fn import_pressure(
         })?,
     };
     match format {
-        PressureFormat::TekscanAsf => asf::import_asf(bytes, name_hint, options),
-        PressureFormat::PedarAsc => pedar::import_pedar(bytes, name_hint, options),
+        PressureFormat::TekscanAsf => asf::import_asf(&text::text_of(bytes), name_hint, options),
+        PressureFormat::PedarAsc => pedar::import_pedar(&text::text_of(bytes), name_hint, options),
         PressureFormat::Npy => npy::import_npy(bytes, name_hint, options),
-        PressureFormat::StancelabCsv => csv::import_csv(bytes, name_hint, options),
+        PressureFormat::StancelabCsv => csv::import_csv(&text::text_of(bytes), name_hint, options),
         PressureFormat::Bundle => crate::bundle::read_bundle_named(bytes, name_hint),
     }
 }

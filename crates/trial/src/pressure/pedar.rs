@@ -9,7 +9,7 @@
 
 use super::geometry::{AnteriorDirection, GridPlacement, SensorLayout};
 use super::text::{
-    check_header_size, check_size, numbered_lines, reserve_bound, text_of, ClockError, FrameClock,
+    check_header_size, check_size, numbered_lines, reserve_bound, ClockError, FrameClock,
 };
 use super::units::PressureUnit;
 use super::{ImportOptions, MeasuredPressure};
@@ -303,12 +303,11 @@ fn layouts(
 
 /// Imports a pedar ASCII export. See the module documentation for the layout.
 pub(crate) fn import_pedar(
-    bytes: &[u8],
+    text: &str,
     file: &str,
     options: &ImportOptions,
 ) -> Result<Trial, TrialError> {
-    let text = text_of(bytes);
-    let mut lines = numbered_lines(&text);
+    let mut lines = numbered_lines(text);
     let limit = options.max_values;
     let (header, last_line) = read_header(&mut lines, file, limit)?;
     let capacity = reserve_bound(
