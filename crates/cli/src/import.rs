@@ -57,11 +57,16 @@ impl NpyArgs {
     }
 }
 
-/// The reader's error, with the command-line flags that set its options.
+/// The reader's error as the command line shows it: importer errors after `reading PATH`, the
+/// read options' with the flags that set them.
 fn with_flag_hint(path: &Path, error: ReadError) -> anyhow::Error {
-    let hint = matches!(error, ReadError::Options { .. })
-        .then_some(" (on the command line: --pitch-mm R,C --rate-hz H [--units kPa])");
-    anyhow::Error::new(error).context(format!("reading {}{}", path.display(), hint.unwrap_or("")))
+    match error {
+        ReadError::UnknownFormat(_) => anyhow::Error::new(error),
+        ReadError::Options { .. } => anyhow::anyhow!(
+            "{error} (on the command line: --pitch-mm R,C --rate-hz H [--units kPa])"
+        ),
+        _ => anyhow::Error::new(error).context(format!("reading {}", path.display())),
+    }
 }
 
 /// Reads any supported file into a trial (kinetics files give a trial without pressure).
@@ -110,8 +115,14 @@ pub fn run(args: &ImportArgs) -> Result<serde_json::Value> {
     ] {
         let Some(path) = path else { continue };
         let (extra, _) = load(path, &NpyArgs::default())?;
-        trial = add_kinetics(&trial, extra, &path.display().to_string(), parts)
-            .with_context(|| format!("combining into {}", args.out.display()))?;
+        trial = add_kinetics(&trial, extra, &path.display().to_string(), parts).map_err(
+            |e| match e {
+                ReadError::NothingToAdd { .. } => anyhow::Error::new(e),
+                e => {
+                    anyhow::Error::new(e).context(format!("combining into {}", args.out.display()))
+                }
+            },
+        )?;
     }
     trial
         .validate()
