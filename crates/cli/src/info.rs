@@ -5,13 +5,15 @@ use std::path::PathBuf;
 use anyhow::Result;
 use clap::Args;
 use stancelab_pipeline::TrialSummary;
+use stancelab_trial::pressure::SUPPORTED_FORMATS;
 
 use crate::import::{load, NpyArgs};
 
 /// Arguments of `stancelab info`.
 #[derive(Args, Debug)]
 pub struct InfoArgs {
-    /// The file (pressure .asf/.asc/.npy/.csv, .stlb bundle, .mot/.sto, .trc, .c3d).
+    /// The file to summarise (the help lists the formats it may have).
+    #[arg(help = format!("The file: {SUPPORTED_FORMATS}"))]
     pub file: PathBuf,
     #[command(flatten)]
     pub npy: NpyArgs,

@@ -78,10 +78,10 @@ impl Trial {
 
 #[wasm_bindgen]
 impl Trial {
-    /// Reads a trial from a file's bytes: `.stlb`, Tekscan `.asf`, pedar `.asc`, `.npy` (with
-    /// `{pitch_mm, rate_hz, units}`), stancelab `.csv`, or a kinetics file alone (`.mot`/`.sto`,
-    /// `.trc`, `.c3d`). `fileName` picks the format when the bytes do not and names the file in
-    /// messages.
+    /// Reads a trial from a file's bytes: any format `stancelab_trial::read_any` reads
+    /// (pressure recordings, bundles, or a kinetics file alone); a `.npy` needs
+    /// `{pitch_mm, rate_hz, units}`. `fileName` picks the format when the bytes do not and names
+    /// the file in messages.
     ///
     /// # Errors
     /// Throws an `Error` with the importer's message.
