@@ -208,3 +208,63 @@ fn truncated_and_damaged_files_are_errors_or_trials_never_panics() {
         }
     }
 }
+
+/// The keys of a JSON object, sorted.
+fn keys(value: &serde_json::Value) -> Vec<&str> {
+    let mut keys: Vec<&str> = value
+        .as_object()
+        .map(|o| o.keys().map(String::as_str).collect())
+        .unwrap_or_default();
+    keys.sort_unstable();
+    keys
+}
+
+#[test]
+fn info_has_the_keys_the_page_reads_and_no_per_frame_arrays() {
+    let (asf, asf_name) = shared("tekscan_fscan_footpress/FrasP01R.asf");
+    let mut trial = Trial::read(&asf, &asf_name, &TrialOptions::default()).unwrap();
+    let (mot, mot_name) = shared("opensim_gait/gait2354_subject01/subject01_walk1_grf.mot");
+    trial.add_kinetics(&mot, &mot_name).unwrap();
+    let (trc, trc_name) = shared("opensim_gait/gait2354_subject01/subject01_walk1.trc");
+    trial.add_kinetics(&trc, &trc_name).unwrap();
+    let info = serde_json::to_value(trial.summary()).unwrap();
+    assert_eq!(
+        keys(&info),
+        [
+            "file",
+            "force_plates",
+            "format",
+            "frames",
+            "markers",
+            "pressure",
+            "rate_hz",
+            "subject"
+        ]
+    );
+    assert_eq!(
+        keys(&info["pressure"][0]),
+        [
+            "col_pitch_mm",
+            "cols",
+            "foot",
+            "frames",
+            "layout",
+            "masked_cells",
+            "original_units",
+            "peak_total_force_n",
+            "rate_hz",
+            "row_pitch_mm",
+            "rows",
+            "sensor_area_mm2",
+            "start_time_s"
+        ]
+    );
+    assert_eq!(
+        keys(&info["force_plates"][0]),
+        ["name", "peak_vertical_n", "rate_hz", "samples", "t0_s"]
+    );
+    assert_eq!(
+        keys(&info["markers"]),
+        ["count", "frames", "names", "rate_hz"]
+    );
+}
