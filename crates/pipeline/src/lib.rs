@@ -11,6 +11,7 @@
 //! Pure Rust, no I/O; builds for `wasm32-unknown-unknown`.
 
 mod catalogue;
+mod document;
 mod effects;
 mod error;
 mod markers;
@@ -18,8 +19,10 @@ mod model;
 mod prepare;
 mod rasterise;
 mod steps;
+mod summary;
 
 pub use catalogue::{Effect, Param};
+pub use document::{group_label, ComparisonDocument, TrialIdentity};
 pub use effects::{
     Effects, GeometryOffset, NonlinearStiffness, RegionalMultipliers, SensorBlur, SensorSaturation,
     ThicknessStiffness, ToeFlexion, NONLINEAR_REFERENCE_DEPTH_M,
@@ -28,6 +31,9 @@ pub use error::{Cause, PipelineError};
 pub use model::{ModelConfig, DEFAULT_STIFFNESS_PA_PER_M};
 pub use prepare::{prepare, Drive, PrepareOptions, PreparedTrial, Registration};
 pub use rasterise::rasterise_stance;
+pub use summary::{
+    FootMarkerNames, MarkerSummary, PlateSummary, PressureSummary, SummaryError, TrialSummary,
+};
 
 use stancelab_compare::{CompareOptions, Comparison, MapSeries, StanceComparison};
 use stancelab_core::laws::ContactModel;

@@ -71,13 +71,6 @@ pub(crate) fn stance(
     Ok((stances, index))
 }
 
-fn core_side(side: stancelab_trial::Side) -> Side {
-    match side {
-        stancelab_trial::Side::Left => Side::Left,
-        stancelab_trial::Side::Right => Side::Right,
-    }
-}
-
 /// Step 2: the side: the subject's or the recording's, else the insole's outline (its toe box
 /// bulges to the big toe), else the footprint's arch, else right.
 pub(crate) fn side(
@@ -92,7 +85,7 @@ pub(crate) fn side(
         .and_then(|s| s.side)
         .or(recording.rec.foot);
     if let Some(s) = declared {
-        return core_side(s);
+        return s;
     }
     let Ok(r) = register_from_footprint(recording.measured, stance, None) else {
         return Side::Right;

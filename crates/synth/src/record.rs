@@ -129,10 +129,7 @@ pub(crate) fn events(
     };
     let time = |k: Option<usize>| k.and_then(|k| stance.t_s.get(k).copied());
     StanceEvents {
-        side: Some(match sole.side {
-            Side::Right => stancelab_trial::Side::Right,
-            Side::Left => stancelab_trial::Side::Left,
-        }),
+        side: Some(sole.side),
         initial_contact_s: Some(t0 + 0.01 * (t1 - t0)),
         loading_response_s: time(lr),
         midstance_s: time(ms),

@@ -1,7 +1,7 @@
 //! From a truth model to a measured trial: simulate, rasterise, resample, read, record.
 
 use serde::{Deserialize, Serialize};
-use stancelab_core::geometry::{ContactElements, Region, Side, SoleMesh};
+use stancelab_core::geometry::{ContactElements, Region, SoleMesh};
 use stancelab_core::laws::{ContactModel, NormalLaw};
 use stancelab_core::raster::{rasterize_stance, resample_frames, OutsideSpan};
 use stancelab_core::solve::{simulate_sole_stance, thickness_factors, PerElement, StanceResult};
@@ -295,10 +295,7 @@ fn record_trial(
     mask: Vec<bool>,
 ) -> Result<Trial, SynthError> {
     let sensor = &model.sensor;
-    let side = match model.foot.side {
-        Side::Right => stancelab_trial::Side::Right,
-        Side::Left => stancelab_trial::Side::Left,
-    };
+    let side = model.foot.side;
     // The grid direction closest to the lab's anterior (+x), which is (cos, -sin) in the grid.
     let (sin, cos) = sensor.grid.angle_rad.sin_cos();
     let anterior = if cos.abs() >= sin.abs() {
