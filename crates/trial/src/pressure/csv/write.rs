@@ -8,7 +8,7 @@ use super::{SIGNATURE, VERSION};
 use crate::error::TrialError;
 
 /// Writes a gridded recording as stancelab pressure CSV, in Pa with SI header keys, so that
-/// [`import_pressure`](super::import_pressure) reads back exactly the same frames, mask, pitches, rate and times.
+/// [`import_pressure`](crate::pressure::import_pressure) reads back exactly the same frames, mask, pitches, rate and times.
 ///
 /// # Errors
 /// [`TrialError::Invalid`] for a recording that fails [`MeasuredPressure::validate`] or is not a grid.
