@@ -101,7 +101,9 @@ pub fn run(args: &BenchArgs) -> Result<serde_json::Value> {
                 &ElementProperties::default(),
             )?;
             let frames = io::poses(poses)?;
-            let run = |keep| simulate_pose_driven(&model, &elements, None, &frames, keep);
+            let run = |keep| {
+                simulate_pose_driven(&model, &elements, None, &frames, PerElement::when(keep))
+            };
             let (fast, median) = time(args.repeat, || run(false));
             let (fast_elements, _) = time(args.repeat, || run(true));
             let per = (elements.len() * frames.len()) as f64;
@@ -146,7 +148,13 @@ pub fn run(args: &BenchArgs) -> Result<serde_json::Value> {
                 )
             });
             let (pose_fast, _) = time(args.repeat, || {
-                simulate_pose_driven(&model, &elements, Some(&hinge), &solved.kinematics, false)
+                simulate_pose_driven(
+                    &model,
+                    &elements,
+                    Some(&hinge),
+                    &solved.kinematics,
+                    PerElement::Drop,
+                )
             });
             let per = (elements.len() * loads.len()) as f64;
             Ok(json!({

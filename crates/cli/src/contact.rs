@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 use serde::Serialize;
 use stancelab_core::geometry::ContactElements;
 use stancelab_core::laws::{ContactModel, ElementProperties, NormalLaw};
-use stancelab_core::solve::{simulate_pose_driven, FrameSummary, StanceResult};
+use stancelab_core::solve::{simulate_pose_driven, FrameSummary, PerElement, StanceResult};
 use stancelab_meshio::Units;
 
 use crate::io;
@@ -127,7 +127,13 @@ pub fn run(args: &ContactArgs) -> Result<serde_json::Value> {
     };
     let model = ContactModel::new(law, args.law.friction_law()?, &elements, &props)?;
     let frames = io::poses(&args.poses)?;
-    let result = simulate_pose_driven(&model, &elements, None, &frames, args.per_element)?;
+    let result = simulate_pose_driven(
+        &model,
+        &elements,
+        None,
+        &frames,
+        PerElement::when(args.per_element),
+    )?;
     let elements_out = result.elements.as_ref().map(|series| ElementsOut {
         area: elements.areas_m2().to_vec(),
         pressure: series

@@ -124,11 +124,7 @@ pub fn simulate(args: &StanceArgs) -> Result<(StanceResult, usize)> {
                 Some(&hinge),
                 &frames,
                 &options,
-                if args.per_element {
-                    PerElement::Keep
-                } else {
-                    PerElement::Drop
-                },
+                PerElement::when(args.per_element),
             )?
         }
         Drive::Poses => {
@@ -136,7 +132,13 @@ pub fn simulate(args: &StanceArgs) -> Result<(StanceResult, usize)> {
                 bail!("--drive poses needs --poses FILE.csv");
             };
             let frames = io::poses(path)?;
-            simulate_pose_driven(&model, &elements, Some(&hinge), &frames, args.per_element)?
+            simulate_pose_driven(
+                &model,
+                &elements,
+                Some(&hinge),
+                &frames,
+                PerElement::when(args.per_element),
+            )?
         }
     };
     Ok((result, elements.len()))

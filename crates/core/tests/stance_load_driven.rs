@@ -109,7 +109,7 @@ fn load_driven_recovers_pose_driven_kinematics() {
             }
         })
         .collect();
-    let measured = simulate_pose_driven(&model, &elements, None, &truth, false).unwrap();
+    let measured = simulate_pose_driven(&model, &elements, None, &truth, PerElement::Drop).unwrap();
     let frames: Vec<LoadFrame> = truth
         .iter()
         .zip(&measured.frames)
@@ -236,10 +236,22 @@ fn left_and_right_feet_give_mirrored_loads() {
         mtp_angle_rad: 0.2,
         mtp_rate_rad_s: 1.0,
     };
-    let a =
-        simulate_pose_driven(&mr, &er, Some(&right.hinge()), &[frame(0.04, 0.02)], false).unwrap();
-    let b =
-        simulate_pose_driven(&ml, &el, Some(&left.hinge()), &[frame(-0.04, -0.02)], false).unwrap();
+    let a = simulate_pose_driven(
+        &mr,
+        &er,
+        Some(&right.hinge()),
+        &[frame(0.04, 0.02)],
+        PerElement::Drop,
+    )
+    .unwrap();
+    let b = simulate_pose_driven(
+        &ml,
+        &el,
+        Some(&left.hinge()),
+        &[frame(-0.04, -0.02)],
+        PerElement::Drop,
+    )
+    .unwrap();
     let (sa, sb) = (a.frames[0], b.frames[0]);
     assert!(sa.force_n.z > 100.0);
     assert!((sa.force_n.z - sb.force_n.z).abs() < 1e-9 * sa.force_n.z);

@@ -307,7 +307,7 @@ impl RigidContact {
             &self.elements,
             None,
             &self.frames,
-            false,
+            PerElement::Drop,
         )?)
     }
 }

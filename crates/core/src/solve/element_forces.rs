@@ -29,6 +29,17 @@ impl PerElement {
     pub fn keeps(self) -> bool {
         self == Self::Keep
     }
+
+    /// [`PerElement::Keep`] when `keep` (a front end's on/off switch), else
+    /// [`PerElement::Drop`].
+    #[must_use]
+    pub fn when(keep: bool) -> Self {
+        if keep {
+            Self::Keep
+        } else {
+            Self::Drop
+        }
+    }
 }
 
 impl StanceResult {

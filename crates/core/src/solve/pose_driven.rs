@@ -6,6 +6,7 @@ use crate::error::InputError;
 use crate::geometry::ContactElements;
 use crate::laws::ContactModel;
 use crate::pose::{Hinge, Pose};
+use crate::solve::element_forces::PerElement;
 use crate::solve::frame::{evaluate_frame, ElementForces, FrameSummary, SegmentPoses};
 
 /// Kinematics of one frame: the foot's pose and the MTP hinge angle.
@@ -155,11 +156,12 @@ pub fn simulate_pose_driven(
     elements: &ContactElements,
     hinge: Option<&Hinge>,
     frames: &[StanceFrame],
-    keep_elements: bool,
+    per_element: PerElement,
 ) -> Result<StanceResult, InputError> {
     validate_frames(frames)?;
-    let mut series =
-        keep_elements.then(|| ElementSeries::with_capacity(frames.len(), elements.len()));
+    let mut series = per_element
+        .keeps()
+        .then(|| ElementSeries::with_capacity(frames.len(), elements.len()));
     let mut buffer = ElementForces::zeros(elements.len());
     let mut summaries = Vec::with_capacity(frames.len());
     for f in frames {
