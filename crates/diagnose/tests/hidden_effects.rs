@@ -30,7 +30,7 @@ fn null_trial_has_no_missing_effect() {
     assert!(d.stop.candidates.is_empty());
 }
 
-/// Hidden damping is named first, with c within 15 % of the truth (issue 5's goal), and the
+/// Hidden damping is named first, with c within 15 % of the truth, and the
 /// held-out gap to the truth model closes by at least 80 %.
 #[test]
 fn hidden_damping_is_named() {

@@ -1,4 +1,4 @@
-//! The discrepancy workflow of issue 5 for the page's "Diagnose" panel (run in a Web Worker,
+//! The discrepancy workflow for the page's "Diagnose" panel (run in a Web Worker,
 //! `web/diagnose_worker.js`): the diagnosis as JSON (small), and the residual maps before and
 //! after as one `Float32Array` per frame (kPa, simulated minus measured, row-major).
 

@@ -1,4 +1,4 @@
-//! The hidden-effect suite of issue 5: synthetic trials with one, two or no effect hidden in
+//! The hidden-effect suite: synthetic trials with one, two or no effect hidden in
 //! the truth, diagnosed from the measured trial only; scored against the truth afterwards.
 //!
 //! Shared by `tests/hidden_effects.rs` (a reduced suite) and `examples/suite.rs` (the full
