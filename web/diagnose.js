@@ -158,7 +158,10 @@ export function mountDiagnosePanel(container, { getTrialBytes, onModel }) {
     const named = d.steps.map((/** @type {any} */ s) => s.effect);
     status.textContent = d.no_missing_effect
       ? `No missing effect: held-out RMSE ${fmt(d.base.rmse_held_out_kpa)} kPa is explained by noise.`
-      : `Named: ${named.join(', ')}. Held-out RMSE ${fmt(d.base.rmse_held_out_kpa)} -> ${fmt(d.final_calibration.rmse_held_out_kpa)} kPa.`;
+      : named.length > 0
+        ? `Named: ${named.join(', ')}. Held-out RMSE ${fmt(d.base.rmse_held_out_kpa)} -> ${fmt(d.final_calibration.rmse_held_out_kpa)} kPa.`
+        : `Nothing named. Held-out RMSE ${fmt(d.base.rmse_held_out_kpa)} kPa.`;
+    if (d.unexplained) status.textContent += ` Unexplained: ${d.unexplained.summary}.`;
     for (const step of d.steps) {
       const box = el('div', { class: 'diagnose-step' });
       box.append(el('h4', {}, `${step.effect}: ${fmt(step.error_before)} -> ${fmt(step.error_after)} kPa`));

@@ -5,7 +5,7 @@
 use anyhow::{Context, Result};
 use clap::Args;
 use serde_json::json;
-use stancelab_diagnose::{diagnose, DiagnoseOptions};
+use stancelab_diagnose::{diagnose, DiagnoseOptions, NamingRule};
 
 use crate::calibrate::{with_flag_hint, FitArgs};
 
@@ -15,9 +15,16 @@ pub struct DiagnoseArgs {
     /// Trial, stance and start model.
     #[command(flatten)]
     pub fit: FitArgs,
-    /// Smallest relative drop of the held-out RMSE that names an effect.
+    /// Smallest relative drop of the held-out RMSE that names an effect (`--naming
+    /// relative-gain`).
     #[arg(long, default_value_t = 0.05)]
     pub min_gain: f64,
+    /// Naming rule: `relative-gain` (the held-out RMSE falls by `--min-gain`) or `resampled`
+    /// (a sign-flip test over the held-out blocks, a gain large against the residual left over
+    /// the noise floor estimated from the data, and an `unexplained` result when nothing in
+    /// the catalogue explains what is left). Default: the library's.
+    #[arg(long, value_enum)]
+    pub naming: Option<Naming>,
     /// Most effects named.
     #[arg(long, default_value_t = 3)]
     pub max_steps: usize,
@@ -26,12 +33,26 @@ pub struct DiagnoseArgs {
     pub json: bool,
 }
 
+/// The `--naming` values.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Naming {
+    /// [`NamingRule::RelativeGain`].
+    RelativeGain,
+    /// [`NamingRule::Resampled`].
+    Resampled,
+}
+
 /// Runs the subcommand and returns its JSON.
 pub fn run(args: &DiagnoseArgs) -> Result<serde_json::Value> {
     let (name, prepared, model) = args.fit.load()?;
     let options = DiagnoseOptions {
         min_relative_gain: args.min_gain,
         max_steps: args.max_steps,
+        naming: match args.naming {
+            Some(Naming::RelativeGain) => NamingRule::RelativeGain,
+            Some(Naming::Resampled) => NamingRule::Resampled,
+            None => DiagnoseOptions::default().naming,
+        },
         ..DiagnoseOptions::default()
     };
     let started = std::time::Instant::now();

@@ -13,12 +13,18 @@ mod suite;
 use std::collections::BTreeMap;
 use std::time::Instant;
 
-use stancelab_diagnose::{DiagnoseOptions, Effect};
+use stancelab_diagnose::{DiagnoseOptions, Effect, NamingRule};
 use stancelab_pipeline::{prepare, ModelConfig, PrepareOptions};
 use stancelab_synth::{synthesize_hidden, HiddenEffects, TruthModel};
 
 fn main() {
-    let options = DiagnoseOptions::default();
+    let mut options = DiagnoseOptions::default();
+    // SUITE_NAMING=resampled or relative-gain picks the naming rule.
+    match std::env::var("SUITE_NAMING").as_deref() {
+        Ok("resampled") => options.naming = NamingRule::Resampled,
+        Ok("relative-gain") => options.naming = NamingRule::RelativeGain,
+        _ => {}
+    }
     if std::env::var("SUITE_SPEED_ONLY").is_ok() {
         print!("{}", speed(&options));
         return;
@@ -85,35 +91,7 @@ fn main() {
             suite::names(&o.named()),
             o.seconds
         );
-        for st in &o.diagnosis.steps {
-            let c: Vec<String> = st
-                .evidence
-                .candidates
-                .iter()
-                .take(3)
-                .map(|c| format!("{} {:.3}", c.effect.name(), c.relative_gain))
-                .collect();
-            eprintln!(
-                "    {} {:.2}->{:.2} [{}]",
-                st.effect.name(),
-                st.error_before,
-                st.error_after,
-                c.join(", ")
-            );
-        }
-        let c: Vec<String> = o
-            .diagnosis
-            .stop
-            .candidates
-            .iter()
-            .take(3)
-            .map(|c| format!("{} {:.3}", c.effect.name(), c.relative_gain))
-            .collect();
-        eprintln!(
-            "    stop: {} clusters [{}]",
-            o.diagnosis.stop.clusters.significant.len(),
-            c.join(", ")
-        );
+        log_details(&o);
         outcomes.push(o);
         if let Some(path) = &partial {
             // SUITE_PARTIAL names a file to rewrite after each case of a long run.
@@ -345,4 +323,95 @@ fn speed(options: &DiagnoseOptions) -> String {
         diag / one
     );
     out
+}
+
+/// The steps, candidates, refits and noise of one case, to stderr.
+fn log_details(o: &suite::Outcome) {
+    let line = |name: &str, gain: f64, p: f64, share: f64| {
+        format!("{name} {gain:.3} p {p:.3} share {share:.2}")
+    };
+    for st in &o.diagnosis.steps {
+        let c: Vec<String> = st
+            .evidence
+            .candidates
+            .iter()
+            .take(3)
+            .map(|c| {
+                line(
+                    c.effect.name(),
+                    c.relative_gain,
+                    c.p_value,
+                    c.explained_share,
+                )
+            })
+            .collect();
+        let r: Vec<String> = st
+            .evidence
+            .refits
+            .iter()
+            .map(|r| {
+                line(
+                    r.effect.name(),
+                    r.relative_gain,
+                    r.p_value,
+                    r.explained_share,
+                )
+            })
+            .collect();
+        eprintln!("    refits [{}]", r.join(", "));
+        eprintln!(
+            "    {} {:.2}->{:.2} [{}]",
+            st.effect.name(),
+            st.error_before,
+            st.error_after,
+            c.join(", ")
+        );
+    }
+    let c: Vec<String> = o
+        .diagnosis
+        .stop
+        .candidates
+        .iter()
+        .take(3)
+        .map(|c| {
+            line(
+                c.effect.name(),
+                c.relative_gain,
+                c.p_value,
+                c.explained_share,
+            )
+        })
+        .collect();
+    let r: Vec<String> = o
+        .diagnosis
+        .stop
+        .refits
+        .iter()
+        .map(|r| {
+            line(
+                r.effect.name(),
+                r.relative_gain,
+                r.p_value,
+                r.explained_share,
+            )
+        })
+        .collect();
+    eprintln!(
+        "    stop: {} clusters [{}] refits [{}]",
+        o.diagnosis.stop.clusters.significant.len(),
+        c.join(", "),
+        r.join(", ")
+    );
+    eprintln!(
+        "    noise: data sd {:.2} floor {:.2} (residual floor {:.2}, truth rmse {:.2}, final {:.2}); unexplained {}",
+        o.diagnosis.data_noise.sd_kpa,
+        o.diagnosis.data_noise.floor_kpa,
+        o.diagnosis.stop.noise_floor_kpa,
+        o.truth_rmse_kpa,
+        o.diagnosis.final_calibration.rmse_held_out_kpa,
+        o.diagnosis
+            .unexplained
+            .as_ref()
+            .map_or("-".to_owned(), |u| u.summary.clone())
+    );
 }

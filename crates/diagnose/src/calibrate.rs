@@ -61,6 +61,10 @@ pub struct Calibration {
     pub iterations: usize,
     /// Contact simulations run.
     pub simulations: usize,
+    /// Sum of squared reported residuals per held-out block, kPa^2
+    /// ([`Objective::held_block_sse_kpa2`]; not serialised).
+    #[serde(skip)]
+    pub held_out_block_sse_kpa2: Vec<f64>,
 }
 
 /// A copy of `prepared` on a sole of `refinement` (same size and side), through
@@ -213,6 +217,7 @@ pub fn fit_some(
         noise_sd_kpa: objective.noise_pa * 1e-3,
         iterations,
         simulations: forward.simulations() - before,
+        held_out_block_sse_kpa2: objective.held_block_sse_kpa2(measured, &maps),
         model,
     })
 }

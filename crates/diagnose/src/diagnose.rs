@@ -1,18 +1,33 @@
 //! The discrepancy workflow: calibrate, locate significant disagreement, try every
-//! missing effect, keep the best if it beats the penalty, repeat.
+//! missing effect, keep the best if it passes the naming rule, repeat.
 //!
 //! Scoring: each candidate is screened as the current model plus one effect (the stiffness and
 //! the effect's parameters refitted for [`DiagnoseOptions::screen_iterations`] on the fitted
 //! frames, [`crate::Objective`]); its score is the relative drop of the pressure RMSE on the
 //! held-out frames (cross-validation across frame blocks). The best
-//! [`DiagnoseOptions::finalists`] are refitted in full and the lowest held-out RMSE is named
-//! when (a) the current residual field has a significant cluster ([`crate::cluster`]) and its
-//! RMSE is above [`DiagnoseOptions::floor_factor`] times the noise floor, and (b) its held-out
-//! RMSE falls by at least [`DiagnoseOptions::min_relative_gain`]. A ceiling in the data
-//! (readings tied at their maximum, [`crate::signatures`]) is evidence of its own: it opens the
-//! test for `sensor-saturation` alone, which is then named on a held-out gain of 1 %. The
-//! Gaussian BIC on the fitted frames is reported too, but not used: neighbouring cells are
-//! correlated, so its `n` overstates the evidence.
+//! [`DiagnoseOptions::finalists`] are refitted in full and the one with the lowest held-out
+//! RMSE is named when it passes the rule ([`NamingRule`]):
+//!
+//! - [`NamingRule::RelativeGain`]: (a) the current residual field has a significant cluster
+//!   ([`crate::cluster`]) and its RMSE is above [`DiagnoseOptions::floor_factor`] times the
+//!   noise floor of the start model's residual ([`Evidence::noise_floor_kpa`]), and (b) its
+//!   held-out RMSE falls by at least [`DiagnoseOptions::min_relative_gain`].
+//! - [`NamingRule::Resampled`]: (a) a significant cluster and an RMSE above
+//!   [`DiagnoseOptions::search_factor`] times the noise floor estimated from the measured maps
+//!   alone ([`crate::noise::data_noise`]: no model in it); (b) the drop of the held-out sum of
+//!   squares is significant under a paired sign-flip test over the held-out blocks
+//!   ([`crate::noise::sign_flip_p`], `p <` [`DiagnoseOptions::gain_alpha`]); (c) the effect
+//!   explains at least [`DiagnoseOptions::min_explained_share`] of the excess mean square over
+//!   the floor, `(rmse^2 - rmse_with^2) / (rmse^2 - floor^2)`, so that an effect soaking up a
+//!   small part of a large structural misfit is not named. When nothing passes and the
+//!   held-out RMSE stays above [`DiagnoseOptions::floor_factor`] times the floor, the result
+//!   says so ([`Unexplained`]: where, when, how far above the floor), and
+//!   [`Diagnosis::no_missing_effect`] is false.
+//!
+//! A ceiling in the data (readings tied at their maximum, [`crate::signatures`]) is evidence of
+//! its own under both rules: it opens the test for `sensor-saturation` alone, which is then
+//! named on a held-out gain of 1 %. The Gaussian BIC on the fitted frames is reported too, but
+//! not used: neighbouring cells are correlated, so its `n` overstates the evidence.
 
 use serde::Serialize;
 use stancelab_pipeline::{ModelConfig, PreparedTrial};
@@ -24,6 +39,7 @@ use crate::calibrate::{
 use crate::cluster::{cluster_test, ClusterOptions, ClusterTest, Field};
 use crate::error::DiagnoseError;
 use crate::lm::LmOptions;
+use crate::noise::{data_noise, explained_share, sign_flip_p, DataNoise};
 use crate::objective::Objective;
 use crate::params::{Effect, Param};
 use crate::signatures::{signatures, Signatures, CEILING_EVIDENT_READINGS};
@@ -47,6 +63,37 @@ pub struct DiagnoseOptions {
     pub screen_iterations: usize,
     /// Screened candidates (over the gain threshold) refitted in full before one is named.
     pub finalists: usize,
+    /// Which rule names an effect.
+    pub naming: NamingRule,
+    /// [`NamingRule::Resampled`]: largest sign-flip p-value of a named effect's held-out gain.
+    pub gain_alpha: f64,
+    /// [`NamingRule::Resampled`]: smallest share of the excess mean square over the data's
+    /// noise floor ([`crate::noise::explained_share`]) a named effect explains.
+    pub min_explained_share: f64,
+    /// [`NamingRule::Resampled`]: smallest screening gain for a full refit.
+    pub screen_min_gain: f64,
+    /// [`NamingRule::Resampled`]: candidates are tried when the held-out RMSE is above this
+    /// factor times the data's noise floor (and the residual has a significant cluster); the
+    /// result is [`Unexplained`] when nothing is named and it stays above
+    /// [`DiagnoseOptions::floor_factor`] times the floor.
+    pub search_factor: f64,
+    /// Seed of the sign-flip test's Monte Carlo branch (more than 16 held-out blocks).
+    pub seed: u64,
+}
+
+/// How the workflow decides to name an effect.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NamingRule {
+    /// The held-out RMSE falls by [`DiagnoseOptions::min_relative_gain`] (5 %), with the noise
+    /// floor from the start model's residual ([`Evidence::noise_floor_kpa`]).
+    RelativeGain,
+    /// The held-out gain is significant under a paired sign-flip test over the held-out blocks
+    /// (`p <` [`DiagnoseOptions::gain_alpha`], [`crate::noise::sign_flip_p`]) and explains at
+    /// least [`DiagnoseOptions::min_explained_share`] of the excess mean square over the noise
+    /// floor estimated from the measured maps alone ([`crate::noise::data_noise`]); when nothing
+    /// passes above the floor the result is [`Unexplained`].
+    Resampled,
 }
 
 impl Default for DiagnoseOptions {
@@ -59,6 +106,12 @@ impl Default for DiagnoseOptions {
             max_steps: 3,
             screen_iterations: 3,
             finalists: 2,
+            naming: NamingRule::RelativeGain,
+            gain_alpha: 0.05,
+            min_explained_share: 0.5,
+            screen_min_gain: 0.01,
+            search_factor: 1.1,
+            seed: 0x5eed_0013,
         }
     }
 }
@@ -78,6 +131,10 @@ pub struct Candidate {
     pub relative_gain: f64,
     /// Change of the Gaussian BIC on the fitted frames (negative favours the effect).
     pub delta_bic: f64,
+    /// Sign-flip p-value of its held-out gain over the held-out blocks.
+    pub p_value: f64,
+    /// Share of the excess mean square over the data's noise floor it explains.
+    pub explained_share: f64,
 }
 
 /// The evidence behind a step.
@@ -94,6 +151,8 @@ pub struct Evidence {
     pub candidates: Vec<Candidate>,
     /// The finalists refitted in full, in screening order; the lowest held-out error is named.
     pub refits: Vec<Refit>,
+    /// The noise floor estimated from the measured maps alone, kPa ([`DataNoise`]).
+    pub data_noise_floor_kpa: f64,
 }
 
 /// A finalist's full refit (every parameter of the model plus the effect).
@@ -105,6 +164,41 @@ pub struct Refit {
     pub rmse_held_out_kpa: f64,
     /// Fitted-frame RMSE after the refit, kPa.
     pub rmse_fit_kpa: f64,
+    /// Relative drop of the held-out RMSE.
+    pub relative_gain: f64,
+    /// Sign-flip p-value of the held-out gain over the held-out blocks.
+    pub p_value: f64,
+    /// Share of the excess mean square over the data's noise floor it explains.
+    pub explained_share: f64,
+}
+
+/// What no catalogue effect explains ([`NamingRule::Resampled`]): the held-out RMSE stays
+/// above [`DiagnoseOptions::floor_factor`] times the data's noise floor.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Unexplained {
+    /// Final held-out RMSE, kPa.
+    pub rmse_held_out_kpa: f64,
+    /// The data's noise floor, kPa.
+    pub noise_floor_kpa: f64,
+    /// RMSE over floor.
+    pub ratio_to_floor: f64,
+    /// Seed 000 subarea (hindfoot, midfoot, forefoot, other) with the largest residual RMSE
+    /// over the stance.
+    pub region: String,
+    /// Its residual RMSE, kPa.
+    pub region_rmse_kpa: f64,
+    /// The tenth of the stance with the largest residual RMSE: its start and end, % of stance.
+    pub stance_percent: [f64; 2],
+    /// Its first and last measured frame.
+    pub frames: [usize; 2],
+    /// Its residual RMSE, kPa.
+    pub instant_rmse_kpa: f64,
+    /// Mean residual (simulated - measured) of that region and tenth, kPa.
+    pub mean_kpa: f64,
+    /// The largest significant residual clusters (at most 3) of the final model.
+    pub clusters: Vec<crate::cluster::Cluster>,
+    /// One line for a reader.
+    pub summary: String,
 }
 
 /// One named effect.
@@ -137,8 +231,16 @@ pub struct Diagnosis {
     pub final_model: ModelConfig,
     /// The final calibration.
     pub final_calibration: Calibration,
-    /// No effect was named.
+    /// No effect was named (and, under [`NamingRule::Resampled`], the residual is at the data's
+    /// noise floor: no [`Diagnosis::unexplained`]).
     pub no_missing_effect: bool,
+    /// The rule that named the effects.
+    pub naming_rule: NamingRule,
+    /// The noise estimated from the measured maps alone.
+    pub data_noise: DataNoise,
+    /// What is left unexplained ([`NamingRule::Resampled`] only), when the final held-out RMSE
+    /// stays above [`DiagnoseOptions::floor_factor`] times the data's noise floor.
+    pub unexplained: Option<Unexplained>,
     /// Contact simulations run.
     pub simulations: usize,
 }
@@ -155,6 +257,7 @@ fn evidence(
     objective: &Objective,
     current: &Calibration,
     options: &DiagnoseOptions,
+    data_floor_kpa: f64,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<(Evidence, bool, Option<Calibration>), DiagnoseError> {
     let prepared = forward.prepared();
@@ -186,8 +289,11 @@ fn evidence(
     // residual is not zero (elsewhere both maps read 0).
     let nonzero = values.iter().filter(|v| **v != 0.0).count() as f64 / values.len().max(1) as f64;
     let noise_floor_kpa = clusters.sigma_kpa * nonzero.sqrt();
-    let misfit = !clusters.significant.is_empty()
-        && current.rmse_held_out_kpa > options.floor_factor * noise_floor_kpa;
+    let gate = match options.naming {
+        NamingRule::RelativeGain => options.floor_factor * noise_floor_kpa,
+        NamingRule::Resampled => options.search_factor * data_floor_kpa,
+    };
+    let misfit = !clusters.significant.is_empty() && current.rmse_held_out_kpa > gate;
     // A ceiling in the data is evidence of its own: readings tied at the maximum (see
     // `signatures`), whatever the size of the misfit it leaves.
     let ceiling = clipping_evident(&sig, current);
@@ -246,6 +352,16 @@ fn evidence(
                 effect,
                 relative_gain: 1.0 - c.rmse_held_out_kpa / current.rmse_held_out_kpa.max(1e-12),
                 delta_bic: bic(&c, n_fit) - bic_before,
+                p_value: sign_flip_p(
+                    &current.held_out_block_sse_kpa2,
+                    &c.held_out_block_sse_kpa2,
+                    options.seed,
+                ),
+                explained_share: explained_share(
+                    current.rmse_held_out_kpa,
+                    c.rmse_held_out_kpa,
+                    data_floor_kpa,
+                ),
                 rmse_held_out_kpa: c.rmse_held_out_kpa,
                 rmse_fit_kpa: c.rmse_fit_kpa,
                 parameters: c.parameters,
@@ -260,6 +376,7 @@ fn evidence(
             signatures: sig,
             candidates,
             refits: Vec::new(),
+            data_noise_floor_kpa: data_floor_kpa,
         },
         significant,
         best,
@@ -406,6 +523,31 @@ fn finalists(
     f
 }
 
+/// Whether a finalist's full refit `next` of `effect` is named over `current`.
+fn accepted(
+    options: &DiagnoseOptions,
+    ceiling: bool,
+    effect: Effect,
+    refit: &Refit,
+    min_gain: f64,
+) -> bool {
+    match options.naming {
+        NamingRule::RelativeGain => refit.relative_gain >= min_gain,
+        // A ceiling in the data is evidence of its own (readings tied at their maximum): the
+        // saturation it opens is named on its held-out gain alone, as under the relative-gain
+        // rule. Its gain sits in the few blocks around the peaks, where the sign-flip test over
+        // blocks has little power.
+        NamingRule::Resampled if ceiling && effect == Effect::SensorSaturation => {
+            refit.relative_gain >= CEILING_MIN_GAIN
+        }
+        NamingRule::Resampled => {
+            refit.p_value < options.gain_alpha
+                && refit.relative_gain > 0.0
+                && refit.explained_share >= options.min_explained_share
+        }
+    }
+}
+
 /// [`diagnose`], calling `progress` before the base fit and each candidate.
 ///
 /// # Errors
@@ -420,6 +562,13 @@ pub fn diagnose_with_progress(
     let prepared = prepared.as_ref();
     let forward = Forward::new(prepared);
     let objective = Objective::new(prepared)?.with_estimated_noise(&forward, model)?;
+    let noise = data_noise(
+        prepared.measured(),
+        &objective.all_frames(),
+        &objective.held_frames,
+        &objective.cells,
+        objective.threshold_pa,
+    );
     let effects = effects_in(model);
     progress(&Progress {
         step: 0,
@@ -438,8 +587,14 @@ pub fn diagnose_with_progress(
     let mut current = base.clone();
     let mut steps = Vec::new();
     loop {
-        let (ev, significant, best_fit) =
-            evidence(&forward, &objective, &current, options, progress)?;
+        let (mut ev, significant, _) = evidence(
+            &forward,
+            &objective,
+            &current,
+            options,
+            noise.floor_kpa,
+            progress,
+        )?;
         // The best few screened candidates are refitted in full (every parameter, from the
         // screened values) and the one with the lowest held-out error is named: a few
         // screening iterations can leave a many-parameter effect short of its optimum.
@@ -451,30 +606,16 @@ pub fn diagnose_with_progress(
                 options.min_relative_gain
             }
         };
+        let screen_gain = |e: Effect| match options.naming {
+            NamingRule::RelativeGain => min_gain(e),
+            NamingRule::Resampled => options.screen_min_gain.min(min_gain(e)),
+        };
         let finalists = if significant && steps.len() < options.max_steps {
-            finalists(&ev.candidates, ceiling, options, min_gain)
+            finalists(&ev.candidates, ceiling, options, screen_gain)
         } else {
             Vec::new()
         };
-        let _ = best_fit;
-        let refits = par_map(&finalists, |best| {
-            let mut effects = current.effects.clone();
-            effects.push(best.effect);
-            let starts = starts_for(
-                &best_model(&current.model, best),
-                &effects,
-                objective.max_measured_pa,
-            );
-            fit(
-                &forward,
-                &objective,
-                &current.model,
-                &effects,
-                &starts,
-                &options.calibrate.lm,
-            )
-        })?;
-        let mut ev = ev;
+        let refits = refit_all(&forward, &objective, &current, &finalists, options)?;
         ev.refits = finalists
             .iter()
             .zip(&refits)
@@ -482,20 +623,43 @@ pub fn diagnose_with_progress(
                 effect: c.effect,
                 rmse_held_out_kpa: r.rmse_held_out_kpa,
                 rmse_fit_kpa: r.rmse_fit_kpa,
+                relative_gain: 1.0 - r.rmse_held_out_kpa / current.rmse_held_out_kpa.max(1e-12),
+                p_value: sign_flip_p(
+                    &current.held_out_block_sse_kpa2,
+                    &r.held_out_block_sse_kpa2,
+                    options.seed,
+                ),
+                explained_share: explained_share(
+                    current.rmse_held_out_kpa,
+                    r.rmse_held_out_kpa,
+                    noise.floor_kpa,
+                ),
             })
             .collect();
         let chosen = finalists
             .iter()
             .zip(refits)
-            .min_by(|a, b| a.1.rmse_held_out_kpa.total_cmp(&b.1.rmse_held_out_kpa))
-            .filter(|(c, r)| {
-                1.0 - r.rmse_held_out_kpa / current.rmse_held_out_kpa.max(1e-12)
-                    >= min_gain(c.effect)
-            });
+            .zip(&ev.refits)
+            .min_by(|a, b| {
+                a.0 .1
+                    .rmse_held_out_kpa
+                    .total_cmp(&b.0 .1.rmse_held_out_kpa)
+            })
+            .filter(|((c, _), r)| accepted(options, ceiling, c.effect, r, min_gain(c.effect)))
+            .map(|((c, next), _)| (c.clone(), next));
         let Some((best, next)) = chosen else {
+            let unexplained = match options.naming {
+                NamingRule::Resampled => {
+                    unexplained(&forward, &objective, &current, &ev, &noise, options)?
+                }
+                NamingRule::RelativeGain => None,
+            };
             return Ok(Diagnosis {
                 error_unit: "pressure RMSE on held-out frames, kPa (support cells: loaded in any measured stance frame, dilated by 2)",
-                no_missing_effect: steps.is_empty(),
+                no_missing_effect: steps.is_empty() && unexplained.is_none(),
+                naming_rule: options.naming,
+                data_noise: noise,
+                unexplained,
                 steps,
                 stop: ev,
                 final_model: current.model.clone(),
@@ -504,7 +668,6 @@ pub fn diagnose_with_progress(
                 simulations: forward.simulations(),
             });
         };
-        let best = best.clone();
         steps.push(Step {
             effect: best.effect,
             parameters: next.parameters.clone(),
@@ -514,4 +677,140 @@ pub fn diagnose_with_progress(
         });
         current = next;
     }
+}
+
+/// The full refit of every finalist (every parameter, from its screened values).
+fn refit_all(
+    forward: &Forward<'_>,
+    objective: &Objective,
+    current: &Calibration,
+    finalists: &[Candidate],
+    options: &DiagnoseOptions,
+) -> Result<Vec<Calibration>, DiagnoseError> {
+    par_map(finalists, |best| {
+        let mut effects = current.effects.clone();
+        effects.push(best.effect);
+        let starts = starts_for(
+            &best_model(&current.model, best),
+            &effects,
+            objective.max_measured_pa,
+        );
+        fit(
+            forward,
+            objective,
+            &current.model,
+            &effects,
+            &starts,
+            &options.calibrate.lm,
+        )
+    })
+}
+
+const SUBAREAS: [&str; 4] = ["hindfoot", "midfoot", "forefoot", "other"];
+
+/// [`Unexplained`] of the final model `current`, or `None` when its held-out RMSE is within
+/// [`DiagnoseOptions::floor_factor`] of the data's floor. Where: the residual field over every
+/// stance frame, split by seed 000 subarea and by tenth of the stance; the worst of each, and
+/// the mean residual of their crossing. One simulation.
+fn unexplained(
+    forward: &Forward<'_>,
+    objective: &Objective,
+    current: &Calibration,
+    ev: &Evidence,
+    noise: &DataNoise,
+    options: &DiagnoseOptions,
+) -> Result<Option<Unexplained>, DiagnoseError> {
+    let floor = noise.floor_kpa.max(1e-9);
+    let ratio = current.rmse_held_out_kpa / floor;
+    if ratio <= options.floor_factor {
+        return Ok(None);
+    }
+    let prepared = forward.prepared();
+    let measured = prepared.measured();
+    let frames = objective.all_frames();
+    let maps = forward.maps(&current.model, &frames)?;
+    let values = objective.residual_field(measured, &maps, &frames);
+    let n = measured.rows * measured.cols;
+    let slot = |i: usize| match prepared.masks().subarea.get(i).copied().flatten() {
+        Some(stancelab_compare::Subarea::Hindfoot) => 0,
+        Some(stancelab_compare::Subarea::Midfoot) => 1,
+        Some(stancelab_compare::Subarea::Forefoot) => 2,
+        _ => 3,
+    };
+    let tenth = |k: usize| (10 * k / frames.len().max(1)).min(9);
+    // [region][tenth] sums of r^2, r and counts over the support cells.
+    let mut acc = [[(0.0f64, 0.0f64, 0usize); 10]; 4];
+    for (k, frame) in values.chunks_exact(n.max(1)).enumerate() {
+        for &i in &objective.cells {
+            let r = frame.get(i).copied().unwrap_or(0.0);
+            let a = &mut acc[slot(i)][tenth(k)];
+            a.0 += r * r;
+            a.1 += r;
+            a.2 += 1;
+        }
+    }
+    let rms = |ss: f64, c: usize| (ss / c.max(1) as f64).sqrt();
+    let by_region: Vec<f64> = acc
+        .iter()
+        .map(|row| {
+            let (ss, c) = row.iter().fold((0.0, 0), |(s, n), a| (s + a.0, n + a.2));
+            rms(ss, c)
+        })
+        .collect();
+    let by_tenth: Vec<f64> = (0..10)
+        .map(|t| {
+            let (ss, c) = acc
+                .iter()
+                .fold((0.0, 0), |(s, n), row| (s + row[t].0, n + row[t].2));
+            rms(ss, c)
+        })
+        .collect();
+    let argmax = |v: &[f64]| {
+        v.iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map_or(0, |(i, _)| i)
+    };
+    let (region, t) = (argmax(&by_region), argmax(&by_tenth));
+    let cross = acc[region][t];
+    let in_tenth: Vec<usize> = (0..frames.len()).filter(|&k| tenth(k) == t).collect();
+    let first = in_tenth
+        .first()
+        .and_then(|&k| frames.get(k))
+        .copied()
+        .unwrap_or(0);
+    let last = in_tenth
+        .last()
+        .and_then(|&k| frames.get(k))
+        .copied()
+        .unwrap_or(first);
+    let mean = cross.1 / cross.2.max(1) as f64;
+    let summary = format!(
+        "held-out RMSE {:.2} kPa is {:.1}x the noise floor {:.2} kPa and no catalogue effect explains it; \
+         largest residual in the {} ({:.1} kPa RMSE) and at {}-{} % of stance ({:.1} kPa), where the \
+         simulation is {} the measurement by {:.1} kPa on average",
+        current.rmse_held_out_kpa,
+        ratio,
+        noise.floor_kpa,
+        SUBAREAS[region],
+        by_region[region],
+        10 * t,
+        10 * (t + 1),
+        by_tenth[t],
+        if mean >= 0.0 { "above" } else { "below" },
+        mean.abs()
+    );
+    Ok(Some(Unexplained {
+        rmse_held_out_kpa: current.rmse_held_out_kpa,
+        noise_floor_kpa: noise.floor_kpa,
+        ratio_to_floor: ratio,
+        region: SUBAREAS[region].into(),
+        region_rmse_kpa: by_region[region],
+        stance_percent: [10.0 * t as f64, 10.0 * (t + 1) as f64],
+        frames: [first, last],
+        instant_rmse_kpa: by_tenth[t],
+        mean_kpa: mean,
+        clusters: ev.clusters.significant.iter().take(3).cloned().collect(),
+        summary,
+    }))
 }

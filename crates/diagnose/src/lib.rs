@@ -16,6 +16,7 @@ pub mod cluster;
 mod diagnose;
 pub mod error;
 pub mod lm;
+pub mod noise;
 pub mod objective;
 pub mod params;
 mod report;
@@ -24,8 +25,8 @@ pub mod signatures;
 pub use cache::Forward;
 pub use calibrate::{calibrate, CalibrateOptions, Calibration, Estimate};
 pub use diagnose::{
-    diagnose, diagnose_with_progress, Candidate, DiagnoseOptions, Diagnosis, Evidence, Progress,
-    Refit, Step,
+    diagnose, diagnose_with_progress, Candidate, DiagnoseOptions, Diagnosis, Evidence, NamingRule,
+    Progress, Refit, Step, Unexplained,
 };
 pub use error::DiagnoseError;
 pub use objective::Objective;

@@ -246,6 +246,35 @@ impl Objective {
         }
     }
 
+    /// The held-out frames in their blocks of [`BLOCK_FRAMES`] (runs of consecutive frames), in
+    /// order: the units of the sign-flip test ([`crate::noise::sign_flip_p`]).
+    #[must_use]
+    pub fn held_blocks(&self) -> Vec<Vec<usize>> {
+        let mut blocks: Vec<Vec<usize>> = Vec::new();
+        for &f in &self.held_frames {
+            match blocks.last_mut() {
+                Some(b) if b.last().is_some_and(|&l| l + 1 == f) => b.push(f),
+                _ => blocks.push(vec![f]),
+            }
+        }
+        blocks
+    }
+
+    /// Sum of squared reported residuals ([`Objective::reading_residuals_kpa`]) per held-out
+    /// block ([`Objective::held_blocks`]), kPa^2.
+    #[must_use]
+    pub fn held_block_sse_kpa2(&self, measured: &MapSeries, simulated: &MapSeries) -> Vec<f64> {
+        let mut r = Vec::new();
+        self.held_blocks()
+            .iter()
+            .map(|b| {
+                r.clear();
+                self.reading_residuals_kpa(measured, simulated, b, &mut r);
+                r.iter().map(|v| v * v).sum()
+            })
+            .collect()
+    }
+
     /// Reported pressure RMSE over `frames` ([`Objective::reading_residuals_kpa`]), kPa.
     #[must_use]
     pub fn rmse_kpa(&self, measured: &MapSeries, simulated: &MapSeries, frames: &[usize]) -> f64 {

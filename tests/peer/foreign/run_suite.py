@@ -92,6 +92,8 @@ def main():
     ap.add_argument("--work")
     ap.add_argument("--seed-base", type=int, default=100)
     ap.add_argument("--report")
+    ap.add_argument("--diagnose-arg", action="append", default=[],
+                    help="extra argument for `stancelab diagnose` (repeat), e.g. --diagnose-arg=--naming=resampled")
     a = ap.parse_args()
     if not os.path.exists(a.cli):
         sys.exit(f"error: no stancelab CLI at {a.cli}: cargo build --release -p stancelab-cli, or --cli PATH")
@@ -133,7 +135,7 @@ def main():
         row["source"] = truth["foot"]["source"]
         row["true_length_mm"] = truth["foot"]["outline_length_along_axis_m"] * 1e3
         row["true_width_mm"] = truth["foot"]["width_m"] * 1e3
-        dg = run([a.cli, "diagnose", stlb, "--json"], os.path.join(d, "diagnose.json"))
+        dg = run([a.cli, "diagnose", stlb, "--json", *a.diagnose_arg], os.path.join(d, "diagnose.json"))
         row["cli_s"] = time.time() - t1
         if dg.returncode != 0:
             row["error"] = "diagnose: " + dg.stderr.strip()
@@ -147,6 +149,10 @@ def main():
         row["final_rmse"] = steps[-1]["error_after"] if steps else row["base_rmse"]
         row["noise_est_kpa"] = diag["base"].get("noise_sd_kpa")
         row["noise_floor_kpa"] = (diag.get("stop") or {}).get("noise_floor_kpa")
+        dn = diag.get("data_noise") or {}
+        row["data_sd_kpa"] = dn.get("sd_kpa")
+        row["data_floor_kpa"] = dn.get("floor_kpa")
+        row["unexplained"] = diag.get("unexplained")
         errs = []
         for s in steps:
             e = s["effect"]
@@ -199,7 +205,9 @@ def render(rows, a, total_s, work):
     for r in ok:
         for e in r["named"]:
             counts[e] = counts.get(e, 0) + 1
-    cmd = "python tests/peer/foreign/run_suite.py" + (" --quick" if a.quick else "") + (
+    unexplained = [r for r in ok if r.get("unexplained")]
+    cmd = "python tests/peer/foreign/run_suite.py" + (" --quick" if a.quick else "") + "".join(
+        f" --diagnose-arg={x}" for x in a.diagnose_arg) + (
         f" --seed-base {a.seed_base}" if a.seed_base != 100 else "") + (f" --report {a.report}" if a.report else "")
     L = []
     L.append("# Hidden-effect suite on the foreign generator\n")
@@ -208,7 +216,7 @@ def render(rows, a, total_s, work):
              f"on 2 shared cores. Trials: `tests/peer/foreign/generate.py` (README.md in this folder), "
              f"seeds {a.seed_base}-{a.seed_base + len(rows) - 1}; each imported with `stancelab import pressure.csv "
              f"--grf grf.mot --markers markers.trc`, then `stancelab compare --json` and `stancelab diagnose --json` "
-             f"(default options).\n")
+             f"({' '.join(a.diagnose_arg) or 'default options'}).\n")
     L.append("## Summary\n")
     L.append("| figure | value |\n|---|---|")
     L.append(f"| single-effect trials: hidden effect named first | {first} / {len(singles)} |")
@@ -220,6 +228,8 @@ def render(rows, a, total_s, work):
     if ratios:
         L.append(f"| held-out RMSE before any effect / true noise SD | {min(base_ratios):.1f}-{max(base_ratios):.1f}x (median {sorted(base_ratios)[len(base_ratios)//2]:.1f}x) |")
         L.append(f"| final held-out RMSE / true noise SD | {min(ratios):.1f}-{max(ratios):.1f}x (median {sorted(ratios)[len(ratios)//2]:.1f}x) |")
+    L.append(f"| trials reported `unexplained` (all / no-effect trials) | {len(unexplained)} / {len(ok)}, "
+             f"{sum(1 for r in nulls if r.get('unexplained'))} / {len(nulls)} |")
     L.append(f"| effects named (all trials) | {', '.join(f'{k} x{v}' for k, v in sorted(counts.items(), key=lambda kv: -kv[1])) or 'none'} |")
     L.append(f"| `compare --json` ran | {sum(1 for r in ok if r.get('compare_ok'))} / {len(ok)} |")
     failed = [r for r in rows if "error" in r]
@@ -229,18 +239,24 @@ def render(rows, a, total_s, work):
     L.append("## Trials\n")
     L.append("RMSE: stancelab's held-out pressure RMSE (kPa) before any effect (`base`) and after the last named step; "
              "noise: the generator's true noise SD, RMS over the loaded frames (kPa); ratio = final / noise; "
-             "est.: stancelab's own noise estimate (`base.noise_sd_kpa`) and noise floor (`stop.noise_floor_kpa`).\n")
-    L.append("| trial | hidden effect(s), truth | named (in order) | parameter errors (estimate vs truth) | RMSE base -> final | noise | ratio | est. noise / floor |")
-    L.append("|---|---|---|---|---|---|---|---|")
+             "est.: stancelab's own noise estimate (`base.noise_sd_kpa`) and noise floor (`stop.noise_floor_kpa`); "
+             "data: the noise SD and floor estimated from the measured maps alone (`data_noise`), and "
+             "`unexplained.ratio_to_floor` with its region and stance tenth when reported.\n")
+    L.append("| trial | hidden effect(s), truth | named (in order) | parameter errors (estimate vs truth) | RMSE base -> final | noise | ratio | est. noise / floor | data noise / floor, unexplained |")
+    L.append("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         if "error" in r:
-            L.append(f"| {r['name']} | {fmt_truth(r['truth'])} | failed: {r['error'][:120]} | | | {r['noise_sd_kpa']:.1f} | | |")
+            L.append(f"| {r['name']} | {fmt_truth(r['truth'])} | failed: {r['error'][:120]} | | | {r['noise_sd_kpa']:.1f} | | | |")
             continue
         est = r.get("noise_est_kpa")
         flo = r.get("noise_floor_kpa")
         est_s = (f"{est:.1f}" if est is not None else "-") + " / " + (f"{flo:.1f}" if flo is not None else "-")
+        ds, dfl, u = r.get("data_sd_kpa"), r.get("data_floor_kpa"), r.get("unexplained")
+        data_s = (f"{ds:.1f} / {dfl:.1f}" if ds is not None and dfl is not None else "-") + (
+            f", {u['ratio_to_floor']:.1f}x ({u['region']}, {u['stance_percent'][0]:.0f}-{u['stance_percent'][1]:.0f} %)"
+            if u else "")
         L.append(f"| {r['name']} | {fmt_truth(r['truth'])} | {', '.join(r['named']) or 'nothing'} | {r['param_errors']} | "
-                 f"{r['base_rmse']:.1f} -> {r['final_rmse']:.1f} | {r['noise_sd_kpa']:.1f} | {r['final_rmse'] / r['noise_sd_kpa']:.1f}x | {est_s} |")
+                 f"{r['base_rmse']:.1f} -> {r['final_rmse']:.1f} | {r['noise_sd_kpa']:.1f} | {r['final_rmse'] / r['noise_sd_kpa']:.1f}x | {est_s} | {data_s} |")
     L.append("")
     L.append("## Registration\n")
     L.append("What stancelab's `compare` read from each trial (the files do not name the foot) against the truth: side, "
