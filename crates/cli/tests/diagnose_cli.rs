@@ -88,4 +88,32 @@ fn diagnose_names_damping() {
     );
     assert!(after < 0.7 * before, "{before} -> {after}");
     assert!(v["final_model"]["law"].is_object() && v["comparison_after"]["instants"].is_array());
+    // The naming rule's keys: the data's noise floor, the rule, and `unexplained` (null when the
+    // residual left is at the floor).
+    assert!(
+        v["data_noise"]["floor_kpa"].as_f64().unwrap() > 0.0,
+        "{}",
+        v["data_noise"]
+    );
+    assert!(v["naming_rule"].is_string());
+    assert!(v.get("unexplained").is_some());
+    assert!(v["steps"][0]["evidence"]["refits"][0]["p_value"].is_number());
+}
+
+/// `--naming resampled` names the hidden damping too, with nothing left unexplained.
+#[test]
+fn diagnose_resampled_names_damping() {
+    let path = trial("diagnose-resampled");
+    let (code, out, err) = stancelab(&[
+        "diagnose",
+        path.to_str().unwrap(),
+        "--json",
+        "--naming",
+        "resampled",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["naming_rule"], "resampled");
+    assert_eq!(v["steps"][0]["effect"], "damping", "{}", v["steps"]);
+    assert!(v["unexplained"].is_null(), "{}", v["unexplained"]);
 }

@@ -129,6 +129,30 @@ fn report(outcomes: &[suite::Outcome], planned: usize) -> String {
     println!("Trials from `stancelab_synth::synthesize_hidden` (truth k = {:.0e} Pa/m, healthy default walking,", suite::K);
     println!("emed-like plate, 5 kPa threshold); the workflow sees only the measured trial. Errors: pressure RMSE on held-out");
     println!("frames, kPa. Gap closed = (base - final) / (base - truth model's own RMSE).\n");
+    if let Some(first) = outcomes.first() {
+        let mut r: Vec<f64> = outcomes
+            .iter()
+            .map(|o| o.diagnosis.data_noise.floor_kpa / o.truth_rmse_kpa.max(1e-9))
+            .collect();
+        r.sort_by(f64::total_cmp);
+        let unexplained = outcomes
+            .iter()
+            .filter(|o| o.diagnosis.unexplained.is_some())
+            .count();
+        println!(
+            "Naming rule: `{}` (`SUITE_NAMING=relative-gain` or `resampled` picks one). Noise floor estimated \
+             from the measured maps alone / truth model's own held-out RMSE: {:.2}-{:.2} (median {:.2}). \
+             Cases reported `unexplained`: {unexplained} / {}.\n",
+            serde_json::to_value(first.diagnosis.naming_rule)
+                .ok()
+                .and_then(|v| v.as_str().map(str::to_owned))
+                .unwrap_or_default(),
+            r[0],
+            r[r.len() - 1],
+            r[r.len() / 2],
+            outcomes.len()
+        );
+    }
     println!("| subject | noise kPa | hidden | named | base | final | truth | gap closed | param error | s |");
     println!("|---|---|---|---|---|---|---|---|---|---|");
     for o in outcomes {

@@ -106,7 +106,7 @@ impl Default for DiagnoseOptions {
             max_steps: 3,
             screen_iterations: 3,
             finalists: 2,
-            naming: NamingRule::RelativeGain,
+            naming: NamingRule::Resampled,
             gain_alpha: 0.05,
             min_explained_share: 0.5,
             screen_min_gain: 0.01,

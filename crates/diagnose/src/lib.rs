@@ -5,8 +5,11 @@
 //!   standard errors from the Jacobian and the error on held-out frames.
 //! - [`diagnose()`]: calibrate, locate significant disagreement (cluster-based permutation over
 //!   sole x time, [`cluster`]), try each missing effect of the catalogue ([`Effect`]), keep the
-//!   one that lowers the held-out error most beyond a penalty, repeat; "no missing effect" is a
-//!   valid answer.
+//!   one that lowers the held-out error most if it passes the naming rule ([`NamingRule`]: a
+//!   sign-flip test over the held-out blocks and a gain large against the residual above the
+//!   noise floor estimated from the measured maps, [`noise`]), repeat; "no missing effect" and
+//!   "unexplained" ([`Unexplained`]: above the floor, nothing in the catalogue explains it) are
+//!   valid answers.
 //!
 //! Pure Rust, no I/O; builds for `wasm32-unknown-unknown`. Errors are pressure RMSE in kPa.
 
