@@ -302,6 +302,7 @@ mod tests {
         let all: Vec<usize> = (0..frames).collect();
         let cells: Vec<usize> = (0..n).collect();
         let (est, used) = noise_sd_pa(&measured, &all, &cells, theta);
+        eprintln!("estimated {est:.0} Pa from {used} differences (truth {sd:.0} Pa)");
         assert!(used > 2_000, "{used} differences");
         assert!(
             (est / sd - 1.0).abs() < 0.10,

@@ -106,6 +106,11 @@ fn striped_sensor_is_unexplained() {
             d.data_noise.floor_kpa
         )
     });
+    eprintln!(
+        "named {:?}; {}",
+        d.steps.iter().map(|s| s.effect).collect::<Vec<_>>(),
+        u.summary
+    );
     assert!(u.ratio_to_floor > 2.0, "{u:?}");
     assert!(!d.no_missing_effect);
     assert!(!u.summary.is_empty() && u.stance_percent[1] > u.stance_percent[0]);
