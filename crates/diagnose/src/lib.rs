@@ -5,8 +5,11 @@
 //!   standard errors from the Jacobian and the error on held-out frames.
 //! - [`diagnose()`]: calibrate, locate significant disagreement (cluster-based permutation over
 //!   sole x time, [`cluster`]), try each missing effect of the catalogue ([`Effect`]), keep the
-//!   one that lowers the held-out error most beyond a penalty, repeat; "no missing effect" is a
-//!   valid answer.
+//!   one that lowers the held-out error most if it passes the naming rule ([`NamingRule`]: a
+//!   sign-flip test over the held-out blocks and a gain large against the residual above the
+//!   noise floor estimated from the measured maps, [`noise`]), repeat; "no missing effect" and
+//!   "unexplained" ([`Unexplained`]: above the floor, nothing in the catalogue explains it) are
+//!   valid answers.
 //!
 //! Pure Rust, no I/O; builds for `wasm32-unknown-unknown`. Errors are pressure RMSE in kPa.
 
@@ -16,6 +19,7 @@ pub mod cluster;
 mod diagnose;
 pub mod error;
 pub mod lm;
+pub mod noise;
 pub mod objective;
 pub mod params;
 mod report;
@@ -24,8 +28,8 @@ pub mod signatures;
 pub use cache::Forward;
 pub use calibrate::{calibrate, CalibrateOptions, Calibration, Estimate};
 pub use diagnose::{
-    diagnose, diagnose_with_progress, Candidate, DiagnoseOptions, Diagnosis, Evidence, Progress,
-    Refit, Step,
+    diagnose, diagnose_with_progress, Candidate, DiagnoseOptions, Diagnosis, Evidence, NamingRule,
+    Progress, Refit, Step, Unexplained,
 };
 pub use error::DiagnoseError;
 pub use objective::Objective;
