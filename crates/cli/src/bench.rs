@@ -129,15 +129,7 @@ pub fn run(args: &BenchArgs) -> Result<serde_json::Value> {
             let hinge = sole.hinge();
             let loads = WalkingStance::default().load_frames(&sole);
             let options = LoadDrivenOptions::default();
-            let solved = simulate_load_driven(
-                &model,
-                &elements,
-                Some(&hinge),
-                &loads,
-                &options,
-                PerElement::Drop,
-            )?;
-            let (load_fast, _) = time(args.repeat, || {
+            let solve = || {
                 simulate_load_driven(
                     &model,
                     &elements,
@@ -146,7 +138,9 @@ pub fn run(args: &BenchArgs) -> Result<serde_json::Value> {
                     &options,
                     PerElement::Drop,
                 )
-            });
+            };
+            let solved = solve()?;
+            let (load_fast, _) = time(args.repeat, solve);
             let (pose_fast, _) = time(args.repeat, || {
                 simulate_pose_driven(
                     &model,

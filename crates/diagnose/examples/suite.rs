@@ -13,7 +13,7 @@ mod suite;
 use std::collections::BTreeMap;
 use std::time::Instant;
 
-use stancelab_diagnose::{DiagnoseOptions, Effect, NamingRule};
+use stancelab_diagnose::{DiagnoseOptions, Effect, Evidence, NamingRule};
 use stancelab_pipeline::{prepare, ModelConfig, PrepareOptions};
 use stancelab_synth::{synthesize_hidden, HiddenEffects, TruthModel};
 
@@ -349,51 +349,13 @@ fn speed(options: &DiagnoseOptions) -> String {
     out
 }
 
-/// The steps, candidates, refits and noise of one case, to stderr.
-fn log_details(o: &suite::Outcome) {
+/// An evidence's three best screened candidates and its refits, each as
+/// `name gain p share`, comma-joined.
+fn scores(e: &Evidence) -> (String, String) {
     let line = |name: &str, gain: f64, p: f64, share: f64| {
         format!("{name} {gain:.3} p {p:.3} share {share:.2}")
     };
-    for st in &o.diagnosis.steps {
-        let c: Vec<String> = st
-            .evidence
-            .candidates
-            .iter()
-            .take(3)
-            .map(|c| {
-                line(
-                    c.effect.name(),
-                    c.relative_gain,
-                    c.p_value,
-                    c.explained_share,
-                )
-            })
-            .collect();
-        let r: Vec<String> = st
-            .evidence
-            .refits
-            .iter()
-            .map(|r| {
-                line(
-                    r.effect.name(),
-                    r.relative_gain,
-                    r.p_value,
-                    r.explained_share,
-                )
-            })
-            .collect();
-        eprintln!("    refits [{}]", r.join(", "));
-        eprintln!(
-            "    {} {:.2}->{:.2} [{}]",
-            st.effect.name(),
-            st.error_before,
-            st.error_after,
-            c.join(", ")
-        );
-    }
-    let c: Vec<String> = o
-        .diagnosis
-        .stop
+    let candidates: Vec<String> = e
         .candidates
         .iter()
         .take(3)
@@ -406,9 +368,7 @@ fn log_details(o: &suite::Outcome) {
             )
         })
         .collect();
-    let r: Vec<String> = o
-        .diagnosis
-        .stop
+    let refits: Vec<String> = e
         .refits
         .iter()
         .map(|r| {
@@ -420,11 +380,27 @@ fn log_details(o: &suite::Outcome) {
             )
         })
         .collect();
+    (candidates.join(", "), refits.join(", "))
+}
+
+/// The steps, candidates, refits and noise of one case, to stderr.
+fn log_details(o: &suite::Outcome) {
+    for st in &o.diagnosis.steps {
+        let (c, r) = scores(&st.evidence);
+        eprintln!("    refits [{r}]");
+        eprintln!(
+            "    {} {:.2}->{:.2} [{c}]",
+            st.effect.name(),
+            st.error_before,
+            st.error_after
+        );
+    }
+    let (c, r) = scores(&o.diagnosis.stop);
     eprintln!(
         "    stop: {} clusters [{}] refits [{}]",
         o.diagnosis.stop.clusters.significant.len(),
-        c.join(", "),
-        r.join(", ")
+        c,
+        r
     );
     eprintln!(
         "    noise: data sd {:.2} floor {:.2} (residual floor {:.2}, truth rmse {:.2}, final {:.2}); unexplained {}",
