@@ -6,7 +6,9 @@
 //!    minimum duration); [`detect_instants`] names IC (1 % of stance), LR (hindfoot force peak), MS (lowest
 //!    foot markers, or the force valley without markers) and PO (forefoot force peak).
 //! 2. Registration: a [`FootFrame`] (origin at the projected calcaneus, anterior towards the middle of the
-//!    metatarsal heads; Figure 3b) from markers, or from the footprint ([`register_from_footprint`]).
+//!    metatarsal heads; Figure 3b) from markers, or from the footprint ([`register_from_footprint`]);
+//!    when a recording does not say which foot, [`side_evidence`] reads it from the footprint's arch,
+//!    an insole's toe box and the hallux, each cue a vote or an abstention, and takes the majority.
 //! 3. Masks: [`RegionMasks`] split the sensor grid into hind-, mid- and forefoot by landmark projection
 //!    (Figure 3a) and into ten fine regions.
 //! 4. Metrics: [`Comparison::run`] gives per instant and area the peak pressure error (% of the maximal
@@ -34,6 +36,7 @@ mod metrics;
 mod rank_tests;
 pub mod regional;
 mod registration;
+mod side;
 mod stance;
 mod study;
 
@@ -59,9 +62,14 @@ pub use rank_tests::{
 };
 pub use regional::{area_force_series_n, CONTACT_THRESHOLD_PA};
 pub use registration::{
-    register_from_footprint, side_from_outline, FootprintRegistration,
-    FOOTPRINT_THRESHOLD_FRACTION, OUTLINE_MIN_MASKED_FRACTION, PROGRESSION_MIN_FRACTION,
-    PROGRESSION_WINDOW,
+    register_from_footprint, FootprintRegistration, FOOTPRINT_THRESHOLD_FRACTION,
+    PROGRESSION_MIN_FRACTION, PROGRESSION_WINDOW,
+};
+pub use side::{
+    arch_cue, hallux_cue, side_evidence, side_from_outline, toe_box_cue, SideCue, SideCueKind,
+    SideEvidence, ARCH_BAND, ARCH_MIN_CONTACT_FRACTION, ARCH_MIN_OFFSET_CELLS,
+    HALLUX_HEADS_FRACTION, HALLUX_MIN_OFFSET_CELLS, HALLUX_TOES_FRACTION,
+    OUTLINE_MIN_MASKED_FRACTION, TOE_BOX_MIN_BULGE_CELLS,
 };
 pub use stance::{detect_stances, StanceInterval, StanceThresholds};
 pub use stancelab_core::geometry::sole::FineRegion;

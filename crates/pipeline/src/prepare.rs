@@ -7,7 +7,7 @@
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use stancelab_compare::{
-    FootDimensions, FootFrame, MapSeries, RegionMasks, StanceInstants, StanceInterval,
+    FootDimensions, FootFrame, MapSeries, RegionMasks, SideEvidence, StanceInstants, StanceInterval,
 };
 use stancelab_core::geometry::{ContactElements, Side, SoleMesh};
 use stancelab_core::raster::SensorGrid;
@@ -58,6 +58,7 @@ pub struct PreparedTrial {
     measured: MapSeries,
     grid: SensorGrid,
     side: Side,
+    side_evidence: Option<SideEvidence>,
     stances: Vec<StanceInterval>,
     stance_index: usize,
     stance: StanceInterval,
@@ -90,6 +91,13 @@ impl PreparedTrial {
     #[must_use]
     pub fn side(&self) -> Side {
         self.side
+    }
+    /// What each of the footprint's cues read when the trial did not say which foot (the
+    /// subject's side, else the recording's); `None` when it did, or when its footprint could
+    /// not be read (then the side is right and [`PreparedTrial::notes`] says why).
+    #[must_use]
+    pub fn side_evidence(&self) -> Option<&SideEvidence> {
+        self.side_evidence.as_ref()
     }
     /// Every stance found in the measured total load.
     #[must_use]
@@ -157,7 +165,8 @@ impl PreparedTrial {
     pub fn registration(&self) -> Registration {
         self.registration
     }
-    /// Why markers or a plate present in the trial were not used.
+    /// Where the side came from when the trial did not say, and why markers or a plate present
+    /// in the trial were not used.
     #[must_use]
     pub fn notes(&self) -> &[String] {
         &self.notes
@@ -233,7 +242,7 @@ pub fn prepare(trial: &Trial, options: &PrepareOptions) -> Result<PreparedTrial,
         measured: &measured,
     };
     let mut notes = Vec::new();
-    let side = steps::side(trial, &recording, &stance, &mut notes);
+    let (side, side_evidence) = steps::side(trial, &recording, &stance, &mut notes);
     let markers = steps::markers_over_grid(trial, side, &recording, mid_t, &mut notes);
     let registered = steps::registration(trial, &recording, &stance, side, markers, mid_t)?;
     let (masks, sole, elements) = steps::masks_and_sole(&measured, side, &registered)?;
@@ -252,6 +261,7 @@ pub fn prepare(trial: &Trial, options: &PrepareOptions) -> Result<PreparedTrial,
         grid: sensor_grid(&measured, rec),
         measured,
         side,
+        side_evidence,
         stances,
         stance_index,
         stance,

@@ -5,8 +5,8 @@
 use glam::{DQuat, DVec2, DVec3};
 use stancelab_compare::{
     area_force_series_n, detect_instants, detect_stances, foot_frame_from_markers,
-    foot_marker_height_m, lab_to_grid_m, register_from_footprint, side_from_outline, Area,
-    FloorLandmarks, FootDimensions, FootFrame, InstantInputs, MapSeries, RegionMasks,
+    foot_marker_height_m, lab_to_grid_m, register_from_footprint, side_evidence, Area,
+    FloorLandmarks, FootDimensions, FootFrame, InstantInputs, MapSeries, RegionMasks, SideEvidence,
     StanceInstants, StanceInterval, StanceThresholds, Subarea,
 };
 use stancelab_core::geometry::{ContactElements, Side, SoleMesh, SoleParams};
@@ -71,37 +71,38 @@ pub(crate) fn stance(
     Ok((stances, index))
 }
 
-/// Step 2: the side: the subject's or the recording's, else the insole's outline (its toe box
-/// bulges to the big toe), else the footprint's arch, else right.
+/// Step 2: the side: the subject's or the recording's, else the majority of the footprint's
+/// cues (`compare::side_evidence`: the arch, an insole's toe box, the hallux), else right; the
+/// evidence is returned when the side was read from it, and a note says what each cue read.
 pub(crate) fn side(
     trial: &Trial,
     recording: &Recording<'_>,
     stance: &StanceInterval,
     notes: &mut Vec<String>,
-) -> Side {
+) -> (Side, Option<SideEvidence>) {
     let declared = trial
         .subject
         .as_ref()
         .and_then(|s| s.side)
         .or(recording.rec.foot);
     if let Some(s) = declared {
-        return s;
+        return (s, None);
     }
-    let Ok(r) = register_from_footprint(recording.measured, stance, None) else {
-        return Side::Right;
-    };
-    let (side, from) = match side_from_outline(recording.measured, &r.frame) {
-        Some(s) => (s, "the insole's outline"),
-        None => (r.frame.side, "the footprint's arch"),
-    };
-    notes.push(format!(
-        "the trial does not say which foot: {} foot, from {from} (set the subject's side to override)",
-        match side {
-            Side::Left => "left",
-            Side::Right => "right",
+    match side_evidence(recording.measured, stance) {
+        Ok(evidence) => {
+            notes.push(format!(
+                "the trial does not say which foot: {} (set the subject's side to override)",
+                evidence.summary()
+            ));
+            (evidence.side, Some(evidence))
         }
-    ));
-    side
+        Err(e) => {
+            notes.push(format!(
+                "the trial does not say which foot and its footprint cannot be read ({e}): right foot (set the subject's side to override)"
+            ));
+            (Side::Right, None)
+        }
+    }
 }
 
 /// The foot markers of `side` when they lie over the grid at midstance `mid_t` (s).

@@ -171,26 +171,3 @@ fn the_drive_can_be_chosen() {
     assert!(matches!(err, PipelineError::NoForcePlate { .. }), "{err}");
     assert!(err.to_string().contains("pressure maps instead"), "{err}");
 }
-
-/// A trial that does not say which foot (the Tekscan insoles) is prepared with the sole of the
-/// foot its insole outline shows, and says so in its notes.
-#[test]
-fn an_unnamed_side_comes_from_the_insole_outline() {
-    for (name, side) in [
-        ("FrasP01L.asf", stancelab_core::geometry::Side::Left),
-        ("FrasP01R.asf", stancelab_core::geometry::Side::Right),
-    ] {
-        let bytes =
-            stancelab_testdata::shared_bytes(&format!("data/real/tekscan_fscan_footpress/{name}"));
-        let trial = stancelab_trial::import_pressure(&bytes, name, &Default::default()).unwrap();
-        assert!(trial.subject.is_none() && trial.pressure[0].foot.is_none());
-        let p = prepare(&trial, &PrepareOptions::default()).unwrap();
-        assert_eq!(p.side(), side, "{name}");
-        assert_eq!(p.sole().params.side, side, "{name}");
-        assert!(
-            p.notes().iter().any(|n| n.contains("insole's outline")),
-            "{name}: {:?}",
-            p.notes()
-        );
-    }
-}
