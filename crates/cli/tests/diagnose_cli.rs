@@ -117,3 +117,43 @@ fn diagnose_resampled_names_damping() {
     assert_eq!(v["steps"][0]["effect"], "damping", "{}", v["steps"]);
     assert!(v["unexplained"].is_null(), "{}", v["unexplained"]);
 }
+
+/// The default sole is the personalised one: its calibration and fitted relief are in the
+/// output, its held-out error is no worse than the generic sole's, and the final model carries
+/// the relief; `--sole generic` leaves both out.
+#[test]
+fn diagnose_reports_the_personal_sole() {
+    let path = trial("diagnose-sole");
+    let (code, out, err) = stancelab(&["diagnose", path.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let personal = v["personalised"]["rmse_held_out_kpa"].as_f64().unwrap();
+    let generic = v["base"]["rmse_held_out_kpa"].as_f64().unwrap();
+    assert!(personal <= 1.01 * generic, "{personal} vs {generic}");
+    let relief = &v["personalised"]["model"]["relief"];
+    let (rows, cols) = (
+        relief["rows"].as_u64().unwrap(),
+        relief["cols"].as_u64().unwrap(),
+    );
+    assert_eq!(
+        relief["heights_m"].as_array().unwrap().len() as u64,
+        rows * cols
+    );
+    assert!(v["final_model"]["relief"].is_object());
+    let (code, out, err) = stancelab(&[
+        "diagnose",
+        path.to_str().unwrap(),
+        "--json",
+        "--sole",
+        "generic",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["personalised"].is_null());
+    assert!(
+        v["final_model"].get("relief").is_none(),
+        "{}",
+        v["final_model"]
+    );
+    assert_eq!(v["steps"][0]["effect"], "damping", "{}", v["steps"]);
+}

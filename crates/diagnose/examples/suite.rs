@@ -13,7 +13,7 @@ mod suite;
 use std::collections::BTreeMap;
 use std::time::Instant;
 
-use stancelab_diagnose::{DiagnoseOptions, Effect, Evidence, NamingRule};
+use stancelab_diagnose::{DiagnoseOptions, Effect, Evidence, NamingRule, SoleShape};
 use stancelab_pipeline::{prepare, ModelConfig, PrepareOptions};
 use stancelab_synth::{synthesize_hidden, HiddenEffects, TruthModel};
 
@@ -23,6 +23,12 @@ fn main() {
     match std::env::var("SUITE_NAMING").as_deref() {
         Ok("resampled") => options.naming = NamingRule::Resampled,
         Ok("relative-gain") => options.naming = NamingRule::RelativeGain,
+        _ => {}
+    }
+    // SUITE_SOLE=generic or personalised picks the sole the effects are looked for on.
+    match std::env::var("SUITE_SOLE").as_deref() {
+        Ok("generic") => options.sole = SoleShape::Generic,
+        Ok("personalised") => options.sole = SoleShape::Personalised,
         _ => {}
     }
     if std::env::var("SUITE_SPEED_ONLY").is_ok() {
@@ -96,10 +102,10 @@ fn main() {
         if let Some(path) = &partial {
             // SUITE_PARTIAL names a file to rewrite after each case of a long run.
             #[allow(clippy::disallowed_methods)]
-            let _ = std::fs::write(path, report(&outcomes, cases.len()));
+            let _ = std::fs::write(path, report(&outcomes, cases.len(), options.sole));
         }
     }
-    print!("{}", report(&outcomes, cases.len()));
+    print!("{}", report(&outcomes, cases.len(), options.sole));
     for f in &failures {
         println!("- failed: {f}");
     }
@@ -108,7 +114,7 @@ fn main() {
 
 // Examples are exempt from the 120-line limit of crates/*/src: this one is a report template.
 #[allow(clippy::too_many_lines)]
-fn report(outcomes: &[suite::Outcome], planned: usize) -> String {
+fn report(outcomes: &[suite::Outcome], planned: usize, sole: SoleShape) -> String {
     use std::fmt::Write;
     let mut out = String::new();
     macro_rules! println {
@@ -140,9 +146,19 @@ fn report(outcomes: &[suite::Outcome], planned: usize) -> String {
             .filter(|o| o.diagnosis.unexplained.is_some())
             .count();
         println!(
-            "Naming rule: `{}` (`SUITE_NAMING=relative-gain` or `resampled` picks one). Noise floor estimated \
+            "Sole: `{}`, a personal relief fitted in {} / {} cases (`SUITE_SOLE=generic` or `personalised` picks one). \
+             Naming rule: `{}` (`SUITE_NAMING=relative-gain` or `resampled` picks one). Noise floor estimated \
              from the measured maps alone / truth model's own held-out RMSE: {:.2}-{:.2} (median {:.2}). \
              Cases reported `unexplained`: {unexplained} / {}.\n",
+            match sole {
+                SoleShape::Generic => "generic",
+                SoleShape::Personalised => "personalised",
+            },
+            outcomes
+                .iter()
+                .filter(|o| o.diagnosis.personalised.is_some())
+                .count(),
+            outcomes.len(),
             serde_json::to_value(first.diagnosis.naming_rule)
                 .ok()
                 .and_then(|v| v.as_str().map(str::to_owned))

@@ -42,6 +42,7 @@ use crate::lm::LmOptions;
 use crate::noise::{data_noise, explained_share, sign_flip_p, DataNoise};
 use crate::objective::Objective;
 use crate::params::{Effect, Param};
+use crate::shape::{fit_shape, ShapeOptions};
 use crate::signatures::{signatures, Signatures, CEILING_EVIDENT_READINGS};
 
 /// Settings of [`diagnose`].
@@ -79,6 +80,26 @@ pub struct DiagnoseOptions {
     pub search_factor: f64,
     /// Seed of the sign-flip test's Monte Carlo branch (more than 16 held-out blocks).
     pub seed: u64,
+    /// Which sole the effects are looked for on.
+    pub sole: SoleShape,
+    /// The shape calibration's settings ([`SoleShape::Personalised`]).
+    pub shape: ShapeOptions,
+}
+
+/// The sole the diagnosis looks for missing effects on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SoleShape {
+    /// The prepared sole as it is (the parametric sole of the subject's size).
+    Generic,
+    /// The prepared sole, and when the catalogue explains nothing of what it leaves above
+    /// the noise floor, a personal plantar relief fitted with `k` ([`crate::shape::fit_shape`]:
+    /// the foot's own arch, heads and toe pads) and the search resumed from it. The catalogue
+    /// comes first because its effects have a few parameters and the relief hundreds: a relief
+    /// fitted first takes up geometry offsets, thickness-following stiffness and toe flexion
+    /// (on the project's own hidden-effect suite it hid all three).
+    #[default]
+    Personalised,
 }
 
 /// How the workflow decides to name an effect.
@@ -112,6 +133,8 @@ impl Default for DiagnoseOptions {
             screen_min_gain: 0.01,
             search_factor: 1.1,
             seed: 0x5eed_0013,
+            sole: SoleShape::default(),
+            shape: ShapeOptions::default(),
         }
     }
 }
@@ -221,8 +244,13 @@ pub struct Step {
 pub struct Diagnosis {
     /// The unit and meaning of every error.
     pub error_unit: &'static str,
-    /// The calibrated base model.
+    /// The calibrated base model (on the prepared sole: `k` only).
     pub base: Calibration,
+    /// The shape calibration ([`SoleShape::Personalised`]), when the parametric sole left a
+    /// misfit above the floor that no effect explained: `k` and the personal relief fitted
+    /// together on the model of that moment (`steps` named before it are in it); the search
+    /// went on from it.
+    pub personalised: Option<Calibration>,
     /// Effects named, in order.
     pub steps: Vec<Step>,
     /// The last step's test and candidates (why the workflow stopped).
@@ -569,21 +597,9 @@ pub fn diagnose_with_progress(
         &objective.cells,
         objective.threshold_pa,
     );
-    let effects = effects_in(model);
-    progress(&Progress {
-        step: 0,
-        stage: "calibrating the base model".into(),
-        fraction_of_step: 0.0,
-    });
-    let starts = starts_for(model, &effects, objective.max_measured_pa);
-    let base = fit(
-        &forward,
-        &objective,
-        model,
-        &effects,
-        &starts,
-        &options.calibrate.lm,
-    )?;
+    let base = calibrate_base(&forward, &objective, model, options, progress)?;
+    let mut personalised: Option<Calibration> = None;
+    let mut shape_tried = false;
     let mut current = base.clone();
     let mut steps = Vec::new();
     loop {
@@ -648,6 +664,17 @@ pub fn diagnose_with_progress(
             .filter(|((c, _), r)| accepted(options, ceiling, c.effect, r, min_gain(c.effect)))
             .map(|((c, next), _)| (c.clone(), next));
         let Some((best, next)) = chosen else {
+            // Nothing in the catalogue explains what the parametric sole leaves above the
+            // floor: fit the foot's own relief and look again from it.
+            let above = current.rmse_held_out_kpa > options.floor_factor * noise.floor_kpa;
+            if options.sole == SoleShape::Personalised && !shape_tried && above {
+                shape_tried = true;
+                personalised = personal_sole(&forward, &objective, &current, options, progress)?;
+                if let Some(shaped) = &personalised {
+                    current = shaped.clone();
+                    continue;
+                }
+            }
             let unexplained = match options.naming {
                 NamingRule::Resampled => {
                     unexplained(&forward, &objective, &current, &ev, &noise, options)?
@@ -665,8 +692,16 @@ pub fn diagnose_with_progress(
                 final_model: current.model.clone(),
                 final_calibration: current,
                 base,
+                personalised,
                 simulations: forward.simulations(),
             });
+        };
+        // The relief was fitted without the named effect and may have taken up part of it:
+        // refit it with the effect in (the effect's parameters refitted with k on it).
+        let next = if personalised.is_some() {
+            reshape(&forward, &objective, next, options)?
+        } else {
+            next
         };
         steps.push(Step {
             effect: best.effect,
@@ -677,6 +712,78 @@ pub fn diagnose_with_progress(
         });
         current = next;
     }
+}
+
+/// The base calibration: `model`'s effects and k on the prepared sole.
+fn calibrate_base(
+    forward: &Forward<'_>,
+    objective: &Objective,
+    model: &ModelConfig,
+    options: &DiagnoseOptions,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<Calibration, DiagnoseError> {
+    progress(&Progress {
+        step: 0,
+        stage: "calibrating the base model".into(),
+        fraction_of_step: 0.0,
+    });
+    let effects = effects_in(model);
+    let starts = starts_for(model, &effects, objective.max_measured_pa);
+    fit(
+        forward,
+        objective,
+        model,
+        &effects,
+        &starts,
+        &options.calibrate.lm,
+    )
+}
+
+/// `current` with the personal relief fitted ([`reshape`]), or `None` when no relief fits the
+/// fitted frames better.
+fn personal_sole(
+    forward: &Forward<'_>,
+    objective: &Objective,
+    current: &Calibration,
+    options: &DiagnoseOptions,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<Option<Calibration>, DiagnoseError> {
+    progress(&Progress {
+        step: current.effects.len(),
+        stage: "fitting the personal relief".into(),
+        fraction_of_step: 0.5,
+    });
+    let shaped = reshape(forward, objective, current.clone(), options)
+        .map_err(|e| DiagnoseError::Shape(Box::new(e)))?;
+    Ok(shaped.model.relief.is_some().then_some(shaped))
+}
+
+/// `calibration` with its relief refitted ([`fit_shape`]) both from its own relief and from
+/// none (its other parameters refitted on the parametric sole first: a relief fitted before an
+/// effect was named may have taken up part of it), whichever fits the fitted frames best, or
+/// `calibration` itself when neither fits them better.
+fn reshape(
+    forward: &Forward<'_>,
+    objective: &Objective,
+    calibration: Calibration,
+    options: &DiagnoseOptions,
+) -> Result<Calibration, DiagnoseError> {
+    let lm = &options.calibrate.lm;
+    let mut best = calibration;
+    let mut tries = vec![fit_shape(forward, objective, &best, &options.shape, lm)?];
+    if best.model.relief.is_some() {
+        let mut flat = best.model.clone();
+        flat.relief = None;
+        let starts = starts_for(&flat, &best.effects, objective.max_measured_pa);
+        let refit = fit(forward, objective, &flat, &best.effects, &starts, lm)?;
+        tries.push(fit_shape(forward, objective, &refit, &options.shape, lm)?);
+    }
+    for t in tries {
+        if t.rmse_fit_kpa < best.rmse_fit_kpa {
+            best = t;
+        }
+    }
+    Ok(best)
 }
 
 /// The full refit of every finalist (every parameter, from its screened values).

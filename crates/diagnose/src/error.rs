@@ -23,6 +23,10 @@ pub enum DiagnoseError {
         /// Frames needed.
         needed: usize,
     },
+    /// Fitting the personal relief failed (a simulation on it failed, or it left the valid
+    /// range); the stage is named so that `--sole generic` can be tried.
+    #[error("fitting the personal relief: {0} (run with the generic sole to skip this stage)")]
+    Shape(Box<DiagnoseError>),
     /// The optimiser was misused (a bug if it reaches a user).
     #[error("calibration: {reason}")]
     Fit {
