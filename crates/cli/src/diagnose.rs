@@ -5,7 +5,7 @@
 use anyhow::{Context, Result};
 use clap::Args;
 use serde_json::json;
-use stancelab_diagnose::{diagnose, DiagnoseOptions, NamingRule};
+use stancelab_diagnose::{diagnose, DiagnoseOptions, NamingRule, SoleShape};
 
 use crate::calibrate::{with_flag_hint, FitArgs};
 
@@ -25,6 +25,11 @@ pub struct DiagnoseArgs {
     /// the catalogue explains what is left). Default: the library's.
     #[arg(long, value_enum)]
     pub naming: Option<Naming>,
+    /// The sole effects are looked for on: `personalised` (a personal plantar relief fitted
+    /// with k first: the foot's own arch, metatarsal heads and toe pads) or `generic` (the
+    /// parametric sole of the subject's size as it is). Default: the library's.
+    #[arg(long, value_enum)]
+    pub sole: Option<Sole>,
     /// Most effects named.
     #[arg(long, default_value_t = 3)]
     pub max_steps: usize,
@@ -42,6 +47,15 @@ pub enum Naming {
     Resampled,
 }
 
+/// The `--sole` values.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sole {
+    /// [`SoleShape::Generic`].
+    Generic,
+    /// [`SoleShape::Personalised`].
+    Personalised,
+}
+
 /// Runs the subcommand and returns its JSON.
 pub fn run(args: &DiagnoseArgs) -> Result<serde_json::Value> {
     let (name, prepared, model) = args.fit.load()?;
@@ -52,6 +66,11 @@ pub fn run(args: &DiagnoseArgs) -> Result<serde_json::Value> {
             Some(Naming::RelativeGain) => NamingRule::RelativeGain,
             Some(Naming::Resampled) => NamingRule::Resampled,
             None => DiagnoseOptions::default().naming,
+        },
+        sole: match args.sole {
+            Some(Sole::Generic) => SoleShape::Generic,
+            Some(Sole::Personalised) => SoleShape::Personalised,
+            None => DiagnoseOptions::default().sole,
         },
         ..DiagnoseOptions::default()
     };

@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use stancelab_compare::MapSeries;
-use stancelab_pipeline::{ModelConfig, PreparedTrial};
+use stancelab_pipeline::{ModelConfig, PreparedTrial, Simulation};
 
 use crate::error::DiagnoseError;
 
@@ -77,6 +77,17 @@ impl<'a> Forward<'a> {
         };
         model.effects.apply_sensor(&mut maps);
         Ok(maps)
+    }
+
+    /// The full simulation of `model` (every frame, element forces and kinematics kept), not
+    /// cached.
+    ///
+    /// # Errors
+    /// The pipeline's, for a model it cannot simulate.
+    pub fn simulation(&self, model: &ModelConfig) -> Result<Simulation, DiagnoseError> {
+        let s = self.prepared.simulate(model)?;
+        self.simulations.fetch_add(1, Ordering::Relaxed);
+        Ok(s)
     }
 
     fn simulate(&self, model: &ModelConfig, frames: &[usize]) -> Result<MapSeries, DiagnoseError> {

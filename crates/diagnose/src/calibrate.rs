@@ -267,3 +267,4 @@ pub fn calibrate(
     let starts = starts_for(model, effects, objective.max_measured_pa);
     fit(&forward, &objective, model, effects, &starts, &options.lm)
 }
+

@@ -36,6 +36,7 @@ use crate::cache::Forward;
 use crate::calibrate::{
     fit, fit_sole, fit_some, starts_for, CalibrateOptions, Calibration, Estimate,
 };
+use crate::shape::{fit_shape, ShapeOptions};
 use crate::cluster::{cluster_test, ClusterOptions, ClusterTest, Field};
 use crate::error::DiagnoseError;
 use crate::lm::LmOptions;
@@ -79,6 +80,23 @@ pub struct DiagnoseOptions {
     pub search_factor: f64,
     /// Seed of the sign-flip test's Monte Carlo branch (more than 16 held-out blocks).
     pub seed: u64,
+    /// Which sole the effects are looked for on.
+    pub sole: SoleShape,
+    /// The shape calibration's settings ([`SoleShape::Personalised`]).
+    pub shape: ShapeOptions,
+}
+
+/// The sole the diagnosis looks for missing effects on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SoleShape {
+    /// The prepared sole as it is (the parametric sole of the subject's size).
+    Generic,
+    /// The prepared sole with a personal plantar relief fitted together with `k` before any
+    /// effect is tried ([`crate::shape::fit_shape`]): the foot's own arch, heads and toe
+    /// pads, so that the misfit left is what the catalogue can explain.
+    #[default]
+    Personalised,
 }
 
 /// How the workflow decides to name an effect.
@@ -112,6 +130,8 @@ impl Default for DiagnoseOptions {
             screen_min_gain: 0.01,
             search_factor: 1.1,
             seed: 0x5eed_0013,
+            sole: SoleShape::default(),
+            shape: ShapeOptions::default(),
         }
     }
 }
@@ -221,8 +241,11 @@ pub struct Step {
 pub struct Diagnosis {
     /// The unit and meaning of every error.
     pub error_unit: &'static str,
-    /// The calibrated base model.
+    /// The calibrated base model (on the prepared sole: `k` only).
     pub base: Calibration,
+    /// The shape calibration ([`SoleShape::Personalised`]): `k` and the personal relief fitted
+    /// together on the base model; the effects are looked for from it.
+    pub personalised: Option<Calibration>,
     /// Effects named, in order.
     pub steps: Vec<Step>,
     /// The last step's test and candidates (why the workflow stopped).
@@ -584,7 +607,18 @@ pub fn diagnose_with_progress(
         &starts,
         &options.calibrate.lm,
     )?;
-    let mut current = base.clone();
+    let personalised = match options.sole {
+        SoleShape::Generic => None,
+        SoleShape::Personalised => {
+            progress(&Progress {
+                step: 0,
+                stage: "fitting the personal relief".into(),
+                fraction_of_step: 0.5,
+            });
+            Some(reshape(&forward, &objective, base.clone(), options)?)
+        }
+    };
+    let mut current = personalised.clone().unwrap_or_else(|| base.clone());
     let mut steps = Vec::new();
     loop {
         let (mut ev, significant, _) = evidence(
@@ -665,8 +699,15 @@ pub fn diagnose_with_progress(
                 final_model: current.model.clone(),
                 final_calibration: current,
                 base,
+                personalised,
                 simulations: forward.simulations(),
             });
+        };
+        // The relief was fitted without the named effect and may have taken up part of it:
+        // refit it with the effect in (the effect's parameters refitted with k on it).
+        let next = match options.sole {
+            SoleShape::Generic => next,
+            SoleShape::Personalised => reshape(&forward, &objective, next, options)?,
         };
         steps.push(Step {
             effect: best.effect,
@@ -677,6 +718,35 @@ pub fn diagnose_with_progress(
         });
         current = next;
     }
+}
+
+/// `calibration` with its relief refitted ([`fit_shape`]) both from its own relief and from
+/// none (its other parameters refitted on the parametric sole first: a relief fitted before an
+/// effect was named may have taken up part of it), whichever fits the fitted frames best, or
+/// `calibration` itself when neither fits them better.
+fn reshape(
+    forward: &Forward<'_>,
+    objective: &Objective,
+    calibration: Calibration,
+    options: &DiagnoseOptions,
+) -> Result<Calibration, DiagnoseError> {
+    let lm = &options.calibrate.lm;
+    let mut best = calibration;
+    let mut tries = vec![fit_shape(forward, objective, &best, &options.shape, lm)?];
+    if best.model.relief.is_some() {
+        let mut flat = best.model.clone();
+        flat.relief = None;
+        let starts = starts_for(&flat, &best.effects, objective.max_measured_pa);
+        let refit = fit(forward, objective, &flat, &best.effects, &starts, lm)?;
+        tries.push(fit_shape(forward, objective, &refit, &options.shape, lm)?);
+    }
+    for t in tries {
+        if std::env::var("XD").is_ok() { eprintln!("reshape: try fit {:.3} held {:.3} vs {:.3}", t.rmse_fit_kpa, t.rmse_held_out_kpa, best.rmse_fit_kpa); }
+        if t.rmse_fit_kpa < best.rmse_fit_kpa {
+            best = t;
+        }
+    }
+    Ok(best)
 }
 
 /// The full refit of every finalist (every parameter, from its screened values).

@@ -23,13 +23,14 @@ pub mod noise;
 pub mod objective;
 pub mod params;
 mod report;
+pub mod shape;
 pub mod signatures;
 
 pub use cache::Forward;
 pub use calibrate::{calibrate, CalibrateOptions, Calibration, Estimate};
 pub use diagnose::{
     diagnose, diagnose_with_progress, Candidate, DiagnoseOptions, Diagnosis, Evidence, NamingRule,
-    Progress, Refit, Step, Unexplained,
+    Progress, Refit, SoleShape, Step, Unexplained,
 };
 pub use error::DiagnoseError;
 pub use objective::Objective;

@@ -64,7 +64,7 @@ pub struct LmFit {
 
 /// Solves the symmetric positive definite `a x = b` (`a` row-major `n x n`) by Cholesky; `None`
 /// when `a` is not positive definite.
-fn cholesky_solve(a: &[f64], b: &[f64]) -> Option<Vec<f64>> {
+pub(crate) fn cholesky_solve(a: &[f64], b: &[f64]) -> Option<Vec<f64>> {
     let n = b.len();
     let mut l = vec![0.0; n * n];
     for i in 0..n {

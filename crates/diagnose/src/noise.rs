@@ -33,7 +33,7 @@
 //! there.)
 //!
 //! # Sign-flip test of a gain
-//! The held-out frames are blocks of [`crate::objective::BLOCK_FRAMES`] frames
+//! The held-out frames are blocks of [`crate::objective::block_frames`] frames
 //! ([`crate::Objective::held_blocks`]). For a candidate against the current model, `d_b` is the
 //! drop of the sum of squared held-out residuals in block `b`; the statistic is `T = sum d_b`.
 //! Under "the candidate is no better", each `d_b` is symmetric about 0 (blocks are far enough

@@ -12,6 +12,10 @@
 //!   the simulation puts next to the footprint counts).
 //! - Frames: the stance's measured frames in blocks of [`BLOCK_FRAMES`]; even blocks are fitted,
 //!   odd blocks held out (blocked so that a held-out frame is not a near-copy of a fitted one).
+//!   A stance too short for [`MIN_HELD_BLOCKS`] held-out blocks of that size (under 80 frames)
+//!   is cut into shorter blocks ([`block_frames`]), so that the sign-flip test over the
+//!   held-out blocks can reach significance at all: with `b` blocks its smallest p-value is
+//!   `2^-b` (two blocks could never pass `p < 0.05`).
 //! - The simulated maps are read through the sensor as the data were: a reading is the value
 //!   plus Gaussian noise of SD `sigma`, and 0 below the threshold `theta` (the smallest positive
 //!   measured reading). The simulated value `p` is compared through its expected reading,
@@ -30,8 +34,18 @@ use stancelab_pipeline::PreparedTrial;
 
 use crate::error::DiagnoseError;
 
-/// Frames per block of the fitted / held-out split.
+/// Frames per block of the fitted / held-out split (the most; see [`block_frames`]).
 pub const BLOCK_FRAMES: usize = 5;
+
+/// Fewest held-out blocks a stance is split into when it has the frames for them.
+pub const MIN_HELD_BLOCKS: usize = 8;
+
+/// Frames per block for a stance of `frames` frames: [`BLOCK_FRAMES`], or fewer (down to one)
+/// when that would leave under [`MIN_HELD_BLOCKS`] held-out blocks.
+#[must_use]
+pub fn block_frames(frames: usize) -> usize {
+    (frames / (2 * MIN_HELD_BLOCKS)).clamp(1, BLOCK_FRAMES)
+}
 
 /// Which frames and cells the objective uses, and the measured values there.
 #[derive(Clone, Debug)]
@@ -91,9 +105,10 @@ impl Objective {
                         .into(),
             });
         }
+        let block = block_frames(frames.len());
         let (fit_frames, held_frames) = frames
             .iter()
-            .partition(|&&f| ((f - prepared.stance().first) / BLOCK_FRAMES) % 2 == 0);
+            .partition(|&&f| ((f - prepared.stance().first) / block) % 2 == 0);
         Ok(Self {
             cells,
             fit_frames,
@@ -246,7 +261,7 @@ impl Objective {
         }
     }
 
-    /// The held-out frames in their blocks of [`BLOCK_FRAMES`] (runs of consecutive frames), in
+    /// The held-out frames in their blocks of [`block_frames`] (runs of consecutive frames), in
     /// order: the units of the sign-flip test ([`crate::noise::sign_flip_p`]).
     #[must_use]
     pub fn held_blocks(&self) -> Vec<Vec<usize>> {
@@ -345,6 +360,22 @@ mod tests {
                 (e - mean).abs() < 4.0 * se + 1e-9,
                 "p {p}: formula {e}, simulated {mean} +- {se}"
             );
+        }
+    }
+
+    /// Long stances keep five-frame blocks; short ones get shorter blocks, so that they have
+    /// eight held-out blocks when they have the frames.
+    #[test]
+    fn block_length_follows_the_stance() {
+        assert_eq!(block_frames(120), BLOCK_FRAMES);
+        assert_eq!(block_frames(80), BLOCK_FRAMES);
+        assert_eq!(block_frames(79), 4);
+        assert_eq!(block_frames(40), 2);
+        assert_eq!(block_frames(21), 1);
+        assert_eq!(block_frames(10), 1);
+        for n in [16, 21, 33, 48, 64, 79] {
+            let b = block_frames(n);
+            assert!(n / b / 2 >= MIN_HELD_BLOCKS, "{n} frames in blocks of {b}");
         }
     }
 

@@ -36,6 +36,7 @@ pub use summary::{
 };
 
 use stancelab_compare::{CompareOptions, Comparison, MapSeries, StanceComparison};
+use stancelab_core::geometry::{ContactElements, SoleMesh};
 use stancelab_core::laws::ContactModel;
 use stancelab_core::solve::{simulate_sole_stance, PerElement, StanceResult};
 
@@ -52,38 +53,36 @@ pub struct Simulation {
 }
 
 impl PreparedTrial {
-    /// The load-driven stance of the sole under `model` (the loads through the model's
-    /// effects), keeping or dropping the per-element series.
+    /// The load-driven stance of `sole` under `model` (the loads through the model's effects),
+    /// keeping or dropping the per-element series.
     fn solve(
         &self,
         model: &ModelConfig,
+        shaped: (&SoleMesh, &ContactElements),
         contact: &ContactModel,
         per_element: PerElement,
     ) -> Result<StanceResult, PipelineError> {
         simulate_sole_stance(
             contact,
-            self.sole(),
-            self.elements(),
+            shaped.0,
+            shaped.1,
             &model.effects.loads(self.loads()),
             per_element,
         )
         .at("simulating the stance")
     }
 
-    /// Simulates the stance under `model` and rasterises it onto the measured grid.
+    /// Simulates the stance under `model` (on the prepared sole with the model's relief) and
+    /// rasterises it onto the measured grid.
     ///
     /// # Errors
     /// [`PipelineError`] for a model that cannot be built or loads the solver refuses.
     pub fn simulate(&self, model: &ModelConfig) -> Result<Simulation, PipelineError> {
-        let contact = model.contact_model(self.sole(), self.elements())?;
-        let result = self.solve(model, &contact, PerElement::Keep)?;
-        let mut simulated = rasterise_stance(
-            self.sole(),
-            &result,
-            self.grid(),
-            self.measured(),
-            self.times_s(),
-        )?;
+        let (sole, elements) = model.shaped_sole(self.sole(), self.elements())?;
+        let contact = model.contact_model(&sole, &elements)?;
+        let result = self.solve(model, (&sole, &elements), &contact, PerElement::Keep)?;
+        let mut simulated =
+            rasterise_stance(&sole, &result, self.grid(), self.measured(), self.times_s())?;
         model.effects.apply_sensor(&mut simulated);
         Ok(Simulation { result, simulated })
     }
@@ -102,11 +101,12 @@ impl PreparedTrial {
         model: &ModelConfig,
         frames: &[usize],
     ) -> Result<MapSeries, PipelineError> {
-        let contact = model.contact_model(self.sole(), self.elements())?;
-        let result = self.solve(model, &contact, PerElement::Drop)?;
+        let (sole, elements) = model.shaped_sole(self.sole(), self.elements())?;
+        let contact = model.contact_model(&sole, &elements)?;
+        let result = self.solve(model, (&sole, &elements), &contact, PerElement::Drop)?;
         let solved = Solved {
-            sole: self.sole(),
-            elements: self.elements(),
+            sole: &sole,
+            elements: &elements,
             contact: &contact,
             result: &result,
         };

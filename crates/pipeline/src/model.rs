@@ -2,7 +2,9 @@
 //! the sole. Plain data (serde), so the CLI, the page and the diagnosis can pass it as JSON.
 
 use serde::{Deserialize, Serialize};
-use stancelab_core::geometry::{ContactElements, SoleMesh};
+use std::borrow::Cow;
+
+use stancelab_core::geometry::{ContactElements, ReliefMap, SoleMesh};
 use stancelab_core::laws::{
     ContactModel, ElementProperties, Friction, LinearSpringDamper, NormalLaw, RegionalModuli,
 };
@@ -34,6 +36,10 @@ pub struct ModelConfig {
     pub regional_stiffness: bool,
     /// The catalogue effects (all off by default).
     pub effects: Effects,
+    /// The personal plantar relief added to the prepared sole ([`SoleMesh::with_relief`]);
+    /// `None` simulates the prepared sole as it is.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub relief: Option<ReliefMap>,
 }
 
 impl Default for ModelConfig {
@@ -46,6 +52,7 @@ impl Default for ModelConfig {
             friction: Friction::None,
             regional_stiffness: false,
             effects: Effects::default(),
+            relief: None,
         }
     }
 }
@@ -61,6 +68,27 @@ impl ModelConfig {
             (NormalLaw::Neptune(_), _) => "neptune",
             (NormalLaw::Hyperelastic(_), _) => "hyperelastic",
         }
+    }
+
+    /// `sole` with this model's relief added, and its contact elements (the given ones when
+    /// there is no relief).
+    ///
+    /// # Errors
+    /// [`PipelineError::Model`] for a relief height out of range; the contact elements' errors.
+    pub fn shaped_sole<'a>(
+        &self,
+        sole: &'a SoleMesh,
+        elements: &'a ContactElements,
+    ) -> Result<(Cow<'a, SoleMesh>, Cow<'a, ContactElements>), PipelineError> {
+        let Some(relief) = self.relief.as_ref().filter(|r| !r.is_zero()) else {
+            return Ok((Cow::Borrowed(sole), Cow::Borrowed(elements)));
+        };
+        relief.validate().map_err(|e| PipelineError::Model {
+            reason: format!("the model's relief: {e}"),
+        })?;
+        let shaped = sole.with_relief(relief);
+        let elements = ContactElements::from_sole(&shaped).at("contact elements of the relief")?;
+        Ok((Cow::Owned(shaped), Cow::Owned(elements)))
     }
 
     /// The contact model of `sole`'s elements.

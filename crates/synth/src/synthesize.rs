@@ -137,7 +137,10 @@ pub fn synthesize_hidden(
 ) -> Result<Synthesis, SynthError> {
     model.validate()?;
     hidden_check(hidden)?;
-    let sole = SoleMesh::generate(&model.foot.sole_params())?;
+    let mut sole = SoleMesh::generate(&model.foot.sole_params())?;
+    if let Some(relief) = &hidden.relief {
+        sole = sole.with_relief(relief);
+    }
     let elements = ContactElements::from_sole(&sole)?;
     let mut props = model.stiffness.element_properties(&model.law, &sole)?;
     if let Some(beta) = hidden.thickness_exponent {
@@ -224,7 +227,7 @@ pub fn synthesize_hidden(
         max_force_off_grid_n: max_off_grid,
         noiseless: summarise(&noiseless, &all_mask, grid.cell_area_m2(), &footprint),
         measured: summarise(&reading, &mask, grid.cell_area_m2(), &subareas),
-        hidden: *hidden,
+        hidden: hidden.clone(),
     };
     let seen = without_hidden(&stance, hidden);
     let trial = record_trial(model, &sole, &seen, &series.normal_n, &reading, mask)?;
@@ -366,6 +369,15 @@ fn hidden_check(hidden: &HiddenEffects) -> Result<(), SynthError> {
         .into_iter()
         .chain(hidden.geometry_offset.into_iter().flatten())
         .chain(hidden.extra_mtp_rad);
+    if let Some(relief) = &hidden.relief {
+        relief.validate().map_err(|_| {
+            crate::error::parameter(
+                "hidden relief",
+                f64::NAN,
+                "a relief raster within +-0.02 m (ReliefMap::validate)",
+            )
+        })?;
+    }
     for v in values {
         if !v.is_finite() {
             return Err(crate::error::parameter(

@@ -287,7 +287,7 @@ impl TruthModel {
 /// `regional-stiffness` the [`StiffnessMap`] multipliers, `nonlinear-stiffness` a power law,
 /// `sensor-blur` and `sensor-saturation` the [`SensorModel`]). Given to
 /// [`crate::synthesize_hidden`]; recorded in [`crate::Truth::hidden`] only.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct HiddenEffects {
     /// `thickness-stiffness`: every element's stiffness times `(h_mean / h_i)^beta`, with `h_i`
@@ -299,4 +299,8 @@ pub struct HiddenEffects {
     /// `toe-flexion`: MTP dorsiflexion added to the walking's, rad, that the toe marker does not
     /// show.
     pub extra_mtp_rad: Option<f64>,
+    /// A plantar relief added to the truth sole ([`stancelab_core::geometry::SoleMesh::with_relief`]):
+    /// a foot whose arch, heads or toe pads are not the parametric sole's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub relief: Option<stancelab_core::geometry::ReliefMap>,
 }

@@ -85,6 +85,10 @@ def run(cmd, out=None):
     return r
 
 
+def _fmt(v):
+    return "-" if v is None else f"{v:.1f}"
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
@@ -146,7 +150,9 @@ def main():
         steps = diag.get("steps", [])
         row["named"] = [s["effect"] for s in steps]
         row["base_rmse"] = diag["base"]["rmse_held_out_kpa"]
-        row["final_rmse"] = steps[-1]["error_after"] if steps else row["base_rmse"]
+        pers = diag.get("personalised")
+        row["personalised_rmse"] = pers["rmse_held_out_kpa"] if pers else None
+        row["final_rmse"] = diag["final_calibration"]["rmse_held_out_kpa"]
         row["noise_est_kpa"] = diag["base"].get("noise_sd_kpa")
         row["noise_floor_kpa"] = (diag.get("stop") or {}).get("noise_floor_kpa")
         dn = diag.get("data_noise") or {}
@@ -237,12 +243,12 @@ def render(rows, a, total_s, work):
         L.append(f"| trials that failed | {len(failed)}: " + "; ".join(f"{r['name']}: {r['error'][:200]}" for r in failed) + " |")
     L.append("")
     L.append("## Trials\n")
-    L.append("RMSE: stancelab's held-out pressure RMSE (kPa) before any effect (`base`) and after the last named step; "
+    L.append("RMSE: stancelab's held-out pressure RMSE (kPa) on the generic sole (`base`), on the personal sole before any effect (`personalised`, - when `--sole generic`) and at the end (`final_calibration`); "
              "noise: the generator's true noise SD, RMS over the loaded frames (kPa); ratio = final / noise; "
              "est.: stancelab's own noise estimate (`base.noise_sd_kpa`) and noise floor (`stop.noise_floor_kpa`); "
              "data: the noise SD and floor estimated from the measured maps alone (`data_noise`), and "
              "`unexplained.ratio_to_floor` with its region and stance tenth when reported.\n")
-    L.append("| trial | hidden effect(s), truth | named (in order) | parameter errors (estimate vs truth) | RMSE base -> final | noise | ratio | est. noise / floor | data noise / floor, unexplained |")
+    L.append("| trial | hidden effect(s), truth | named (in order) | parameter errors (estimate vs truth) | RMSE base -> personal sole -> final | noise | ratio | est. noise / floor | data noise / floor, unexplained |")
     L.append("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         if "error" in r:

@@ -17,6 +17,7 @@
 mod build;
 mod outline;
 mod relief;
+mod shape;
 
 use glam::{DQuat, DVec2, DVec3};
 use serde::{Deserialize, Serialize};
@@ -25,6 +26,7 @@ use crate::error::InputError;
 use crate::geometry::TriMesh;
 
 use relief::{Anatomy, REFERENCE_LENGTH_M, REFERENCE_WIDTH_M};
+pub use shape::ReliefMap;
 
 /// Which foot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]

@@ -6,7 +6,7 @@
 
 #![allow(dead_code)]
 
-use stancelab_core::geometry::Side;
+use stancelab_core::geometry::{ReliefMap, Side};
 
 use stancelab_core::laws::{LinearSpringDamper, NeptunePowerLaw, NormalLaw};
 use stancelab_diagnose::{diagnose, DiagnoseOptions, Diagnosis, Effect, Forward, Objective};
@@ -212,6 +212,9 @@ pub struct Outcome {
     pub diagnosis: Diagnosis,
     /// Held-out RMSE of the truth model through the same pipeline, kPa.
     pub truth_rmse_kpa: f64,
+    /// Held-out RMSE over 20-75 % of stance (the foot flat to heel rise) of the base model,
+    /// the final model and the truth, kPa.
+    pub mid_stance_rmse_kpa: [f64; 3],
     pub seconds: f64,
 }
 
@@ -236,7 +239,18 @@ impl Outcome {
 
 /// Synthesises, prepares and diagnoses one case (the workflow sees only the trial).
 pub fn run(case: &Case, options: &DiagnoseOptions) -> Result<Outcome, String> {
-    let (truth, hidden, truth_model) = build(case);
+    run_with_relief(case, options, None)
+}
+
+/// [`run`] on a truth sole with `relief` added (a foot that is not the parametric one).
+pub fn run_with_relief(
+    case: &Case,
+    options: &DiagnoseOptions,
+    relief: Option<&ReliefMap>,
+) -> Result<Outcome, String> {
+    let (truth, mut hidden, mut truth_model) = build(case);
+    hidden.relief = relief.cloned();
+    truth_model.relief = relief.cloned();
     let s = synthesize_hidden(&truth, &hidden, case.subject.seed)
         .map_err(|e| format!("synthesis: {e}"))?;
     // At 6 kPa the noise over the threshold keeps the total load above the stance detector's
@@ -264,10 +278,30 @@ pub fn run(case: &Case, options: &DiagnoseOptions) -> Result<Outcome, String> {
         .maps(&truth_model, &objective.held_frames)
         .map_err(|e| e.to_string())?;
     let truth_rmse_kpa = objective.rmse_kpa(prepared.measured(), &maps, &objective.held_frames);
+    let (first, len) = (
+        prepared.stance().first,
+        prepared.stance().end - prepared.stance().first,
+    );
+    let mid: Vec<usize> = objective
+        .held_frames
+        .iter()
+        .copied()
+        .filter(|f| (0.2..0.75).contains(&((f - first) as f64 / len as f64)))
+        .collect();
+    let mut mid_stance_rmse_kpa = [0.0; 3];
+    for (slot, model) in mid_stance_rmse_kpa.iter_mut().zip([
+        &diagnosis.base.model,
+        &diagnosis.final_calibration.model,
+        &truth_model,
+    ]) {
+        let maps = forward.maps(model, &mid).map_err(|e| e.to_string())?;
+        *slot = objective.rmse_kpa(prepared.measured(), &maps, &mid);
+    }
     Ok(Outcome {
         case: case.clone(),
         diagnosis,
         truth_rmse_kpa,
+        mid_stance_rmse_kpa,
         seconds,
     })
 }
