@@ -4,13 +4,14 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde_json::json;
 use stancelab_ankle::{default_stance, AnkleConfig, AnkleModel, ParametricAnkle};
-use stancelab_pipeline::PreparedTrial;
+use stancelab_pipeline::{ModelConfig, PreparedTrial};
 use stancelab_results::{ankle_section, document_from_pipeline, AnkleSection, DEFAULT_MAX_FRAMES};
 
+use crate::calibrate::start_model;
 use crate::compare::{simulate_trial, ModelArgs};
 use crate::import::{load, NpyArgs};
 use crate::io::write_bytes;
@@ -25,6 +26,11 @@ pub struct ExportArgs {
     pub out: PathBuf,
     #[command(flatten)]
     pub model: ModelArgs,
+    /// The whole model as JSON instead of the law options (a `ModelConfig`, e.g. a
+    /// diagnosis's `final_model`: its personal relief goes into the document's model and
+    /// sole).
+    #[arg(long = "model", value_name = "MODEL.json")]
+    pub model_json: Option<PathBuf>,
     /// Which detected stance to simulate (0-based); default: the first complete one.
     #[arg(long)]
     pub stance: Option<usize>,
@@ -64,10 +70,22 @@ fn ankle(prepared: &PreparedTrial) -> Result<AnkleSection> {
     )?)
 }
 
+/// The model of `--model`, or of the law options; both at once is an error.
+fn export_model(args: &ExportArgs) -> Result<ModelConfig> {
+    let from_options = args.model.config()?;
+    match &args.model_json {
+        None => Ok(from_options),
+        Some(_) if from_options != ModelConfig::default() => {
+            bail!("give either --model or law options (--law, --stiffness, ...), not both")
+        }
+        Some(path) => start_model(Some(path)),
+    }
+}
+
 /// Runs the subcommand: writes the document and returns a summary of it.
 pub fn run(args: &ExportArgs) -> Result<serde_json::Value> {
     let (trial, _) = load(&args.trial, &NpyArgs::default())?;
-    let model = args.model.config()?;
+    let model = export_model(args)?;
     let (prepared, simulation) = simulate_trial(
         &trial,
         &args.trial,
@@ -110,6 +128,7 @@ pub fn run(args: &ExportArgs) -> Result<serde_json::Value> {
         "map_frames": document.maps.times_s.len(),
         "triangles": document.sole.triangle_segment.len(),
         "ankle": document.ankle.is_some(),
+        "relief": model.relief.is_some(),
         "bytes": bytes.len(),
     }))
 }

@@ -7,8 +7,11 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
+use glam::DVec2;
 use serde_json::Value;
-use stancelab_results::read_document;
+use stancelab_core::geometry::ReliefMap;
+use stancelab_pipeline::ModelConfig;
+use stancelab_results::{read_document, ResultsDocument};
 
 fn scratch(name: &str) -> PathBuf {
     let dir =
@@ -25,8 +28,13 @@ fn stancelab(args: &[&str]) -> Output {
 }
 
 fn synthetic_trial() -> PathBuf {
-    let trial = scratch("trial.stlb");
-    let truth = scratch("truth.json");
+    synthetic_trial_named("trial")
+}
+
+/// A synthetic trial in its own file (tests run in parallel).
+fn synthetic_trial_named(stem: &str) -> PathBuf {
+    let trial = scratch(&format!("{stem}.stlb"));
+    let truth = scratch(&format!("{stem}.truth.json"));
     let out = stancelab(&[
         "synth",
         "--seed",
@@ -157,4 +165,82 @@ fn export_of_a_missing_trial_or_to_an_unwritable_path_is_an_error_line() {
         err.starts_with("error: ") && err.contains("/nonexistent/dir/r.json"),
         "{err}"
     );
+}
+
+fn export(trial: &std::path::Path, out: &std::path::Path, extra: &[&str]) -> ResultsDocument {
+    let mut args = vec![
+        "export",
+        trial.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--max-frames",
+        "10",
+    ];
+    args.extend_from_slice(extra);
+    let done = stancelab(&args);
+    assert_eq!(
+        done.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&done.stderr)
+    );
+    read_document(&std::fs::read_to_string(out).unwrap()).expect("reads back")
+}
+
+#[test]
+fn export_with_a_model_file_carries_its_relief_into_the_model_and_the_sole() {
+    let trial = synthetic_trial_named("relief-trial");
+    // A foot-sized raster (zero outside it) with the midfoot raised 3 mm.
+    let mut relief =
+        ReliefMap::covering(DVec2::new(0.0, -0.06), DVec2::new(0.28, 0.06), 0.01).unwrap();
+    for i in 0..relief.heights_m.len() {
+        let x = relief.node_m(i).x;
+        relief.heights_m[i] = 0.003 * (-((x - 0.12) / 0.03).powi(2)).exp();
+    }
+    let model = ModelConfig {
+        relief: Some(relief.clone()),
+        ..ModelConfig::default()
+    };
+    let model_file = scratch("relief-model.json");
+    std::fs::write(&model_file, serde_json::to_vec(&model).unwrap()).unwrap();
+
+    let personal = export(
+        &trial,
+        &scratch("relief-results.json"),
+        &["--model", model_file.to_str().unwrap()],
+    );
+    let generic = export(&trial, &scratch("generic-results.json"), &[]);
+    let back: ModelConfig = serde_json::from_value(personal.model.config.clone()).unwrap();
+    assert_eq!(
+        back, model,
+        "the document's model is the file's, relief included"
+    );
+    // The sole is the generic one raised by the relief (1e-15 m: one f64 addition).
+    let pairs = personal
+        .sole
+        .positions_m
+        .chunks_exact(3)
+        .zip(generic.sole.positions_m.chunks_exact(3));
+    let mut raised = 0;
+    for (p, g) in pairs {
+        let h = relief.height_m(DVec2::new(g[0], g[1]));
+        assert!((p[2] - g[2] - h).abs() < 1e-15, "{p:?} vs {g:?}");
+        raised += usize::from(h > 1e-3);
+    }
+    assert!(raised > 50, "{raised} vertices raised by more than 1 mm");
+
+    // A model file and law options at once is refused, naming both.
+    let out = stancelab(&[
+        "export",
+        trial.to_str().unwrap(),
+        "--out",
+        scratch("both.json").to_str().unwrap(),
+        "--model",
+        model_file.to_str().unwrap(),
+        "--law",
+        "neptune",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("--model") && err.contains("not both"), "{err}");
 }

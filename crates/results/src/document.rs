@@ -25,7 +25,8 @@ pub struct ResultsDocument {
     pub trial: TrialSection,
     /// The model, as `ModelConfig` JSON (pipeline crate) plus its short `name`.
     pub model: ModelSection,
-    /// The parametric sole in the foot frame.
+    /// The simulated sole in the foot frame: the parametric sole with the model's personal
+    /// relief added when it has one.
     pub sole: SoleSection,
     /// The exported simulation frames: times, poses, element pressure, forces.
     pub simulation: SimulationSection,
@@ -91,7 +92,8 @@ pub struct TrialSection {
 pub struct ModelSection {
     /// Short name for menus and tables (`dem`, `dem_regional`, `neptune`, `hyperelastic`).
     pub name: String,
-    /// The full configuration (the pipeline's `ModelConfig` JSON).
+    /// The full configuration (the pipeline's `ModelConfig` JSON, with its `relief` when the
+    /// model has one).
     pub config: serde_json::Value,
 }
 

@@ -58,6 +58,9 @@ pub enum ResultsError {
         /// Measured frames.
         frames: usize,
     },
+    /// The model's personal relief could not be added to the sole (the pipeline's message).
+    #[error("the sole with the model's relief: {0}")]
+    Relief(String),
     /// A model configuration that does not serialise to JSON.
     #[error("the model configuration does not serialise to JSON: {0}")]
     Model(String),

@@ -17,9 +17,13 @@ fn json_name<T: serde::Serialize>(value: &T) -> String {
 /// The document of `prepared` simulated as `simulation` under `model`; `file` and `subject`
 /// name the trial, at most `max_frames` simulation frames are kept.
 ///
+/// The sole section is the sole the simulation ran on: the prepared sole with the model's
+/// personal relief added ([`ModelConfig::shaped_sole`]), so a viewer shows the foot the
+/// pressures belong to; `model.config` carries the relief itself.
+///
 /// # Errors
 /// [`ResultsError`] when the simulation does not fit the prepared trial (see
-/// [`build_document`]) or the model does not serialise.
+/// [`build_document`]), the model does not serialise or its relief cannot be applied.
 pub fn document_from_pipeline(
     file: &str,
     subject: &str,
@@ -38,14 +42,17 @@ pub fn document_from_pipeline(
         registration: json_name(&prepared.registration()),
         notes: prepared.notes().to_vec(),
     };
-    let model = ModelSection {
+    let section = ModelSection {
         name: model.name().to_owned(),
         config: serde_json::to_value(model).map_err(|e| ResultsError::Model(e.to_string()))?,
     };
+    let (sole, _) = model
+        .shaped_sole(prepared.sole(), prepared.elements())
+        .map_err(|e| ResultsError::Relief(e.to_string()))?;
     build_document(&ResultsInput {
         trial: &trial,
-        model: &model,
-        sole: prepared.sole(),
+        model: &section,
+        sole: &sole,
         result: &simulation.result,
         loads: prepared.loads(),
         measured: prepared.measured(),
