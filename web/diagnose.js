@@ -1,10 +1,15 @@
 // The "Diagnose" panel: runs the discrepancy workflow in a Web Worker with a
 // progress bar and cancel, then shows the named effects with their parameters and evidence,
 // every candidate's score, the residual maps before and after (simulated minus measured, kPa,
-// RdBu: red = simulation above measurement) and the seed 000 error table before and after.
-// The final model is handed to the page (`onModel`), which makes it the current model.
+// RdBu: red = simulation above measurement) and the seed 000 error table before and after,
+// and the sole it ran on: generic or personalised, with the held-out error on each and the
+// fitted plantar relief as a plan-view map (web/relief_map.js). The final model is handed to
+// the page (`onModel`), which makes it the current model; a failed or cancelled diagnosis
+// leaves the page's trial and model as they are.
 
 import { interpolateRdBu } from 'd3-scale-chromatic';
+
+import { drawRelief, drawReliefRamp, hasRelief, reliefSummary } from './relief_map.js';
 
 /**
  * @typedef {object} DiagnoseInput
@@ -84,6 +89,69 @@ function peakErrors(comparison) {
 }
 
 /**
+ * @typedef {object} DiagnoseMaps what the worker sends with the diagnosis
+ * @property {number} rows
+ * @property {number} cols
+ * @property {number} frames
+ * @property {Float32Array} before residuals before, frames x rows x cols, kPa
+ * @property {Float32Array} after residuals after
+ * @property {Float64Array} outline the sole's plan outline, sole frame, m, `[x0, y0, ...]`
+ */
+
+/**
+ * Which sole the diagnosis ended on and the held-out error on each, as one sentence.
+ * @param {any} d the diagnosis JSON
+ * @returns {string}
+ */
+function soleSentence(d) {
+  const generic = fmt(d.base.rmse_held_out_kpa);
+  if (d.personalised === null || d.personalised === undefined) {
+    return `Sole: generic (the parametric sole, no relief fitted). Held-out RMSE on the generic sole ${generic} kPa.`;
+  }
+  const personal = fmt(d.personalised.rmse_held_out_kpa);
+  if (!hasRelief(d.final_model)) {
+    return `Sole: generic (no personal relief fitted better). Held-out RMSE on the generic sole ${generic} kPa, with the personal fit ${personal} kPa.`;
+  }
+  return `Sole: personalised (a plantar relief fitted with k). Held-out RMSE on the generic sole ${generic} kPa, on the personal sole ${personal} kPa.`;
+}
+
+/**
+ * The sole section: which sole, both errors, and (when a relief was fitted) the final model's
+ * relief drawn over the sole's outline, with its legend.
+ * @param {any} d the diagnosis JSON
+ * @param {Float64Array} outline
+ * @returns {HTMLElement}
+ */
+function soleSection(d, outline) {
+  const box = el('div', { class: 'diagnose-sole' });
+  box.append(el('p', { 'data-role': 'sole' }, soleSentence(d)));
+  if (d.personalised === null || d.personalised === undefined) return box;
+  const relief = d.final_model.relief ?? null;
+  const canvas = /** @type {HTMLCanvasElement} */ (
+    el('canvas', { class: 'relief-map', role: 'img', 'aria-label': 'personal plantar relief, seen from above, heel left' })
+  );
+  const limit = drawRelief(canvas, relief, outline);
+  const ramp = /** @type {HTMLCanvasElement} */ (el('canvas', { class: 'relief-ramp', width: '160', height: '12' }));
+  drawReliefRamp(ramp);
+  const legend = el('div', { class: 'relief-legend' });
+  legend.append(el('span', {}, `lowered \u2212${fmt(limit, 2)} mm`), ramp, el('span', {}, `+${fmt(limit, 2)} mm raised`));
+  const view = 'seen from above (heel left, toes right, the sole outlined)';
+  let caption = `Personal plantar relief of the final model, ${view}: none fitted, the sole stays the generic one.`;
+  if (relief !== null) {
+    const { nonzero, nodes, minMm, maxMm } = reliefSummary(relief);
+    caption = nonzero === 0
+      ? `Personal plantar relief of the final model, ${view}: no node of ${nodes} carries a height, the sole stays the generic one.`
+      : `Personal plantar relief of the final model, ${view}: ${nonzero} of ${nodes} nodes ` +
+        `${fmt(1e3 * relief.pitch_m, 2)} mm apart carry a height, ${fmt(minMm, 2)} to +${fmt(maxMm, 2)} mm. ` +
+        'Grey: no relief there (the generic sole).';
+  }
+  const figure = el('figure', { class: 'relief-figure' });
+  figure.append(canvas, legend, el('figcaption', {}, caption));
+  box.append(figure);
+  return box;
+}
+
+/**
  * Mounts the panel into `container`.
  * @param {HTMLElement} container
  * @param {DiagnosePanelOptions} options
@@ -152,7 +220,7 @@ export function mountDiagnosePanel(container, { getTrialBytes, onModel }) {
 
   /**
    * @param {any} d the diagnosis JSON
-   * @param {{ rows: number, cols: number, frames: number, before: Float32Array, after: Float32Array }} maps
+   * @param {DiagnoseMaps} maps
    */
   function show(d, maps) {
     const named = d.steps.map((/** @type {any} */ s) => s.effect);
@@ -162,6 +230,7 @@ export function mountDiagnosePanel(container, { getTrialBytes, onModel }) {
         ? `Named: ${named.join(', ')}. Held-out RMSE ${fmt(d.base.rmse_held_out_kpa)} -> ${fmt(d.final_calibration.rmse_held_out_kpa)} kPa.`
         : `Nothing named. Held-out RMSE ${fmt(d.base.rmse_held_out_kpa)} kPa.`;
     if (d.unexplained) status.textContent += ` Unexplained: ${d.unexplained.summary}.`;
+    results.append(soleSection(d, maps.outline));
     for (const step of d.steps) {
       const box = el('div', { class: 'diagnose-step' });
       box.append(el('h4', {}, `${step.effect}: ${fmt(step.error_before)} -> ${fmt(step.error_after)} kPa`));

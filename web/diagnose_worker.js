@@ -1,7 +1,8 @@
 // The Diagnose panel's worker: loads the wasm package, runs the discrepancy workflow on a
 // trial's bytes (crates/wasm/src/diagnose.rs) and posts progress, then the result. The
-// residual maps go back as two transferred Float32Arrays (frames x rows x cols, kPa), never
-// through JSON. Cancel is the page terminating this worker.
+// residual maps go back as two transferred Float32Arrays (frames x rows x cols, kPa) and the
+// sole's plan outline as a Float64Array (m), never through JSON. Cancel is the page
+// terminating this worker.
 
 import init, { Trial, diagnoseTrial } from '../pkg/stancelab_wasm.js';
 
@@ -28,6 +29,7 @@ self.onmessage = async (/** @type {MessageEvent<DiagnoseRequest>} */ event) => {
       before.set(result.residualKpa(k, false), k * cells);
       after.set(result.residualKpa(k, true), k * cells);
     }
+    const outline = new Float64Array(result.soleOutlineM());
     const message = {
       type: 'done',
       json: result.json(),
@@ -37,10 +39,11 @@ self.onmessage = async (/** @type {MessageEvent<DiagnoseRequest>} */ event) => {
       frames,
       before,
       after,
+      outline,
     };
     result.free();
     trial.free();
-    self.postMessage(message, { transfer: [before.buffer, after.buffer] });
+    self.postMessage(message, { transfer: [before.buffer, after.buffer, outline.buffer] });
   } catch (error) {
     self.postMessage({ type: 'error', message: error instanceof Error ? error.message : String(error) });
   }

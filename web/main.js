@@ -31,6 +31,18 @@ function element(id, type) {
 const byId = (/** @type {string} */ id) => element(id, HTMLElement);
 const canvas = (/** @type {string} */ id) => element(id, HTMLCanvasElement);
 
+/**
+ * `model` without its personal relief (the same object when it has none).
+ * @param {object | undefined} model
+ * @returns {object | undefined}
+ */
+function withoutRelief(model) {
+  if (model === undefined || !('relief' in model)) return model;
+  const copy = /** @type {Record<string, unknown>} */ ({ ...model });
+  delete copy.relief;
+  return copy;
+}
+
 /** The page's state and views; `window.stancelab` in the page, for tests and the benchmark. */
 class Viewer {
   constructor() {
@@ -131,7 +143,10 @@ class Viewer {
    * @param {import('./session.js').OpenOptions} options
    */
   async open(bytes, fileName, options) {
-    const model = this.session?.options.model;
+    const previous = this.session;
+    // The model carries over; a personal relief only to the same file (another stance or
+    // drive of the same foot), since it is one foot's shape.
+    const model = previous?.fileName === fileName ? previous.options.model : withoutRelief(previous?.options.model);
     const next = StanceSession.open(bytes, fileName, { model, ...options });
     this.session?.free();
     this.session = next;

@@ -1,6 +1,10 @@
 // The model panel: contact law and its parameters, friction, regional stiffness, as a form
 // built from the module's ModelConfig object (so keys added later appear without code here).
-// Any change re-simulates after a short pause (debounced), in the page's own session.
+// Any change re-simulates after a short pause (debounced), in the page's own session. A
+// personal plantar relief (`relief`, from the Diagnose panel) is kept whole through every
+// change: it is a raster, not a parameter to type, so it shows as one on/off switch.
+
+import { reliefSummary } from './relief_map.js';
 
 /** Pause after the last keystroke before re-simulating, ms: long enough to type a number. */
 export const DEBOUNCE_MS = 250;
@@ -8,8 +12,12 @@ export const DEBOUNCE_MS = 250;
 const LAW_KINDS = ['linear', 'neptune', 'hyperelastic'];
 const FRICTION_KINDS = ['none', 'stribeck', 'neptune'];
 
+/** Keys of a ModelConfig that are data rather than parameters: no input fields. */
+const NOT_FIELDS = new Set(['relief']);
+
 /**
- * Flattens the numbers and booleans of a config into dotted paths, e.g. `law.c1`.
+ * Flattens the numbers and booleans of a config into dotted paths, e.g. `law.c1`, leaving out
+ * the top-level keys that are data (`relief`).
  * @param {any} value
  * @param {string} prefix
  * @param {[string, number | boolean][]} out
@@ -18,6 +26,7 @@ const FRICTION_KINDS = ['none', 'stribeck', 'neptune'];
 export function leaves(value, prefix = '', out = []) {
   if (value === null || typeof value !== 'object' || Array.isArray(value)) return out;
   for (const [key, child] of Object.entries(value)) {
+    if (prefix === '' && NOT_FIELDS.has(key)) continue;
     const path = prefix === '' ? key : `${prefix}.${key}`;
     if (typeof child === 'number' || typeof child === 'boolean') out.push([path, child]);
     else leaves(child, path, out);
@@ -88,6 +97,8 @@ export class ModelPanel {
     this.hooks = hooks;
     /** @type {any} */
     this.model = {};
+    /** @type {any} the relief the switch puts back (the last model shown that had one) */
+    this.relief = null;
     /** @type {ReturnType<typeof setTimeout> | undefined} */
     this.timer = undefined;
     /** Resolves when the last scheduled re-simulation has finished (tests and benchmark wait on it). */
@@ -95,9 +106,14 @@ export class ModelPanel {
     form.addEventListener('submit', (event) => event.preventDefault());
   }
 
-  /** Shows a config. @param {any} model */
-  show(model) {
+  /**
+   * Shows a config.
+   * @param {any} model
+   * @param {any} [relief] the relief the switch offers (default: the model's own)
+   */
+  show(model, relief = model?.relief ?? null) {
     this.model = structuredClone(model);
+    this.relief = relief === null ? null : structuredClone(relief);
     const form = this.form;
     form.replaceChildren();
     const lawKind = this.model?.law?.kind ?? 'linear';
@@ -105,18 +121,42 @@ export class ModelPanel {
       const fresh = this.hooks.defaultModel(kind);
       this.model.law = fresh.law;
       if (kind !== 'linear') this.model.regional_stiffness = false;
-      this.show(this.model);
+      this.show(this.model, this.relief);
       this.schedule(0);
     }));
     if (this.model.friction !== undefined) {
       const frictionKind = this.model.friction?.kind ?? 'none';
       form.append(this.kindSelect('friction-kind', 'Friction', FRICTION_KINDS, frictionKind, (kind) => {
         this.model.friction = frictionDefaults(kind);
-        this.show(this.model);
+        this.show(this.model, this.relief);
         this.schedule(0);
       }));
     }
     for (const [path, value] of leaves(this.model)) form.append(this.field(path, value));
+    if (this.relief !== null) form.append(this.reliefSwitch());
+  }
+
+  /** The on/off switch of the personal relief, with its size in its label. */
+  reliefSwitch() {
+    const wrap = document.createElement('div');
+    wrap.className = 'field';
+    const input = document.createElement('input');
+    input.type = 'checkbox';
+    input.id = 'model-relief';
+    input.checked = this.model.relief !== undefined && this.model.relief !== null;
+    const label = document.createElement('label');
+    label.htmlFor = input.id;
+    const { nonzero, minMm, maxMm } = reliefSummary(this.relief);
+    label.textContent = nonzero === 0
+      ? 'personal plantar relief (all zero: the generic sole)'
+      : `personal plantar relief (${nonzero} nodes, ${minMm.toFixed(1)} to +${maxMm.toFixed(1)} mm)`;
+    input.addEventListener('change', () => {
+      if (input.checked) this.model.relief = structuredClone(this.relief);
+      else delete this.model.relief;
+      this.schedule(0);
+    });
+    wrap.append(input, label);
+    return wrap;
   }
 
   /**

@@ -1,6 +1,7 @@
 // The page's Ankle and Diagnose tabs in headless Chromium: the ankle view draws seed 002's
 // stance from the module, and the Diagnose panel runs the workflow in a Web Worker, can be
-// cancelled, and hands its final model to the page.
+// cancelled, shows the sole it ran on with its relief, hands its final model to the page, and
+// leaves the page as it was when it fails.
 
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
@@ -82,6 +83,111 @@ test('the Diagnose panel runs in a worker, cancels, and sets the page model', as
   assert.ok(model.law.dissipation_s_per_m > 0, JSON.stringify(model));
   assert.ok((await page.locator('#panel-diagnose canvas.diagnose-map').count()) >= 2, 'residual maps before and after');
   await page.screenshot({ path: join(OUTPUT_DIR, 'diagnose-panel.png'), fullPage: true });
+
+  await checkSoleSection(page, model);
   assert.deepEqual(problems, []);
+  await page.close();
+});
+
+/**
+ * After a diagnosis on the example (default: personalised sole): the panel names the sole the
+ * final model runs on with the held-out RMSE on the generic and on the personal sole, and
+ * draws the final model's relief over the sole outline the module gives, on its own scale.
+ * @param {import('playwright-core').Page} page
+ * @param {any} model the page's model after the diagnosis
+ */
+async function checkSoleSection(page, model) {
+  const sole = (await page.locator('#panel-diagnose [data-role="sole"]').textContent()) ?? '';
+  console.log(`diagnose sole: ${sole}`);
+  const rmse = /generic sole ([\d.]+) kPa, (?:on the personal sole|with the personal fit) ([\d.]+) kPa/.exec(sole);
+  assert.ok(rmse !== null, sole);
+  const [generic, personal] = [Number(rmse[1]), Number(rmse[2])];
+  // Held-out pressure RMSE of a walking stance: a few to a few tens of kPa on either sole.
+  assert.ok(generic > 0.5 && generic < 200 && personal > 0.5 && personal < 200, sole);
+  const heights = /** @type {number[]} */ (model.relief?.heights_m ?? []);
+  const personalised = heights.some((h) => h !== 0);
+  // The sentence names the sole the page now simulates: the final model reached the page with
+  // its relief (or without one).
+  assert.equal(sole.startsWith('Sole: personalised'), personalised, `${sole}; page model relief: ${heights.length} heights`);
+
+  const drawn = await page.evaluate(() => {
+    const canvas = /** @type {HTMLCanvasElement | null} */ (document.querySelector('#panel-diagnose canvas.relief-map'));
+    if (canvas === null) return null;
+    const pixels = canvas.getContext('2d')?.getImageData(0, 0, canvas.width, canvas.height).data ?? new Uint8ClampedArray();
+    let [opaque, painted] = [0, 0];
+    for (let i = 3; i < pixels.length; i += 4) {
+      opaque += pixels[i] === 255 ? 1 : 0;
+      painted += pixels[i] > 0 ? 1 : 0;
+    }
+    return { width: canvas.width, height: canvas.height, opaque, painted, limitMm: Number(canvas.dataset.limitMm) };
+  });
+  assert.ok(drawn !== null, 'a relief map');
+  // The module's sole outline sets the extent (1200 px/m): a foot of about 0.26 x 0.1 m, heel
+  // to toes across, its outline (about 0.7 m long, 840 px) stroked 1.5 px wide, antialiased.
+  assert.ok(drawn.width > 250 && drawn.width < 400 && drawn.height > 80 && drawn.height < drawn.width, `${drawn.width} x ${drawn.height}`);
+  assert.ok(drawn.painted > 800, `${drawn.painted} pixels painted: the outline`);
+  const legend = (await page.locator('#panel-diagnose .relief-legend').textContent()) ?? '';
+  assert.match(legend, /^lowered \u2212[\d.]+ mm.*\+[\d.]+ mm raised$/);
+  const caption = (await page.locator('#panel-diagnose .relief-figure figcaption').textContent()) ?? '';
+  if (personalised) {
+    const maxMm = Math.max(...heights.map((h) => Math.abs(h))) * 1e3;
+    assert.ok(drawn.limitMm >= maxMm && drawn.limitMm < 2.5 * maxMm, `limit ${drawn.limitMm} mm for ${maxMm} mm`);
+    const nodePx = (1200 * model.relief.pitch_m) ** 2;
+    const nonzero = heights.filter((h) => h !== 0).length;
+    assert.ok(drawn.opaque > 0.5 * nonzero * nodePx, `${drawn.opaque} opaque pixels for ${nonzero} nodes`);
+    assert.match(caption, new RegExp(`^Personal plantar relief of the final model.*: ${nonzero} of ${heights.length} nodes`));
+  } else {
+    assert.match(caption, /the sole stays the generic one\.$/);
+  }
+}
+
+test('a failing diagnosis leaves the open trial and the current model as they are', async () => {
+  const { page, problems } = await openViewer();
+  // The worker fails as the module's errors make it fail: first an error message after a
+  // progress report (a stance too short, a model that cannot be simulated), then an exception
+  // the worker does not catch.
+  const workers = [
+    `self.onmessage = () => {
+       self.postMessage({ type: 'progress', progress: { step: 0, stage: 'calibrating the base model', fraction_of_step: 0 } });
+       self.postMessage({ type: 'error', message: 'the stance has 3 frames; calibration needs at least 10' });
+     };`,
+    `throw new Error('the worker could not start');`,
+  ];
+  let served = 0;
+  await page.route('**/web/diagnose_worker.js', (route) =>
+    route.fulfill({ contentType: 'text/javascript', body: workers[Math.min(served++, workers.length - 1)] }),
+  );
+  await page.click('#tab-diagnose');
+  const run = page.locator('#panel-diagnose button', { hasText: 'Diagnose' });
+  await run.waitFor({ timeout: 30_000 });
+  const state = () =>
+    page.evaluate(() => {
+      const viewer = /** @type {any} */ (window).stancelab.viewer;
+      return {
+        file: viewer.session.fileName,
+        model: JSON.stringify(viewer.session.session.model()),
+        panel: JSON.stringify(viewer.modelPanel.model),
+        statistics: JSON.stringify(viewer.session.session.statistics()),
+        same: viewer.session === /** @type {any} */ (window).openSession,
+      };
+    });
+  await page.evaluate(() => {
+    /** @type {any} */ (window).openSession = /** @type {any} */ (window).stancelab.viewer.session;
+  });
+  const before = await state();
+  for (const expected of [/^Error: the stance has 3 frames/, /^Error: .*the worker could not start/]) {
+    await run.click();
+    await page.waitForFunction(
+      () => /^Error/.test(document.querySelector('#panel-diagnose .diagnose-status')?.textContent ?? ''),
+      undefined,
+      { timeout: 30_000 },
+    );
+    assert.match((await page.locator('#panel-diagnose .diagnose-status').textContent()) ?? '', expected);
+    assert.deepEqual(await state(), before);
+    assert.equal(await run.isEnabled(), true, 'the panel can run again');
+    assert.equal(await page.locator('#panel-diagnose .diagnose-results > *').count(), 0, 'no results shown');
+  }
+  assert.equal(served, 2);
+  assert.deepEqual(problems.filter((p) => !p.includes('the worker could not start')), []);
   await page.close();
 });

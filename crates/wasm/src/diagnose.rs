@@ -1,6 +1,7 @@
 //! The discrepancy workflow for the page's "Diagnose" panel (run in a Web Worker,
-//! `web/diagnose_worker.js`): the diagnosis as JSON (small), and the residual maps before and
-//! after as one `Float32Array` per frame (kPa, simulated minus measured, row-major).
+//! `web/diagnose_worker.js`): the diagnosis as JSON (small), the residual maps before and
+//! after as one `Float32Array` per frame (kPa, simulated minus measured, row-major), and the
+//! sole's plan outline the personal relief is drawn over.
 
 use stancelab_diagnose::{diagnose_with_progress, DiagnoseOptions, Diagnosis, Progress};
 use stancelab_pipeline::{prepare, ModelConfig, PrepareOptions, PreparedTrial, Simulation};
@@ -19,6 +20,7 @@ pub struct DiagnoseResult {
     frames: Vec<usize>,
     before_kpa: Vec<f32>,
     after_kpa: Vec<f32>,
+    sole_outline_m: Vec<f64>,
 }
 
 fn residuals_kpa(
@@ -63,6 +65,12 @@ pub fn run(
     let before_kpa = residuals_kpa(&prepared, &reported.before, &frames)?;
     let after_kpa = residuals_kpa(&prepared, &reported.after, &frames)?;
     let json = serde_json::to_string(&reported.report).map_err(|e| e.to_string())?;
+    let sole_outline_m = prepared
+        .sole()
+        .outline
+        .iter()
+        .flat_map(|p| p.to_array())
+        .collect();
     Ok(DiagnoseResult {
         json,
         final_model_json,
@@ -71,6 +79,7 @@ pub fn run(
         frames,
         before_kpa,
         after_kpa,
+        sole_outline_m,
     })
 }
 
@@ -130,6 +139,15 @@ impl DiagnoseResult {
     #[must_use]
     pub fn frame_count(&self) -> usize {
         self.frames.len()
+    }
+
+    /// The prepared sole's plan outline in the sole frame (the frame of the final model's
+    /// `relief`: x anterior from the heel, y to the left), m: a new `Float64Array`
+    /// `[x0, y0, x1, y1, ...]`, counter-clockwise seen from above, first point not repeated.
+    #[wasm_bindgen(js_name = soleOutlineM)]
+    #[must_use]
+    pub fn sole_outline_m(&self) -> Vec<f64> {
+        self.sole_outline_m.clone()
     }
 
     /// Residual map (kPa) of stance frame `k` before (`after = false`) or after the named
