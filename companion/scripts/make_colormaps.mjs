@@ -1,9 +1,10 @@
 // Writes stancelab_companion/colormaps.py: the web viewer's colour scales (viridis for
-// pressure, reversed RdBu for the difference: web/maps.js) sampled at 256 points from
-// d3-scale-chromatic, so the companion shows the same colours. Run from the repository root:
+// pressure, reversed RdBu for the difference: web/maps.js; BrBG for the personal relief:
+// web/relief_map.js) sampled at 256 points from d3-scale-chromatic, so the companion shows the
+// same colours. Run from the repository root:
 //   node companion/scripts/make_colormaps.mjs
 import { writeFileSync } from 'node:fs';
-import { interpolateRdBu, interpolateViridis } from 'd3-scale-chromatic';
+import { interpolateBrBG, interpolateRdBu, interpolateViridis } from 'd3-scale-chromatic';
 import { rgb } from 'd3-color';
 
 /** @param {(t: number) => string} interpolate */
@@ -30,6 +31,12 @@ ${table(interpolateViridis)}
 # interpolateRdBu(1 - i / 255): difference, -max (blue) to +max (red), as web/maps.js.
 DIFFERENCE = (
 ${table((t) => interpolateRdBu(1 - t))}
+)
+
+# interpolateBrBG(i / 255): personal relief, -limit (lowered, brown) to +limit (raised,
+# blue-green), as web/relief_map.js.
+RELIEF = (
+${table(interpolateBrBG)}
 )
 `;
 writeFileSync(new URL('../stancelab_companion/colormaps.py', import.meta.url), text);

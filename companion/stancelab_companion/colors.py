@@ -1,5 +1,6 @@
 """Pressure colours: the web viewer's shared kPa scale (viridis, 0 to a rounded maximum) and
-its difference scale (reversed RdBu, -max to +max)."""
+its difference scale (reversed RdBu, -max to +max); relief colours: its personal relief
+scale (BrBG, -limit to +limit mm, web/relief_map.js)."""
 
 from __future__ import annotations
 
@@ -7,10 +8,11 @@ import math
 
 import numpy as np
 
-from .colormaps import DIFFERENCE, VIRIDIS
+from .colormaps import DIFFERENCE, RELIEF, VIRIDIS
 
 VIRIDIS_TABLE = np.asarray(VIRIDIS, dtype=np.uint8)
 DIFFERENCE_TABLE = np.asarray(DIFFERENCE, dtype=np.uint8)
+RELIEF_TABLE = np.asarray(RELIEF, dtype=np.uint8)
 
 #: Colour of unloaded sole elements (at or below the threshold).
 UNLOADED_RGB = (205, 205, 200)
@@ -21,6 +23,15 @@ def nice_max_kpa(kpa: float) -> float:
     if not (kpa > 0) or not math.isfinite(kpa):
         return 100.0
     return math.ceil(kpa / 50.0) * 50.0
+
+
+def nice_limit_mm(mm: float) -> float:
+    """The relief scale's limit: 1, 2 or 5 times a power of ten at or above `mm`, as
+    web/relief_map.js niceLimitMm."""
+    if not (mm > 0) or not math.isfinite(mm):
+        return 1.0
+    power = 10.0 ** math.floor(math.log10(mm))
+    return next((s * power for s in (1, 2, 5, 10) if s * power >= mm * (1 - 1e-12)), 10 * power)
 
 
 def _index(values: np.ndarray, lo: float, hi: float) -> np.ndarray:
@@ -50,3 +61,12 @@ def difference_rgba(difference_pa: np.ndarray, max_kpa: float, support: np.ndarr
     rgba[..., :3] = DIFFERENCE_TABLE[_index(kpa, -max_kpa, max_kpa)]
     rgba[..., 3] = np.where(support, 255, 0)
     return rgba
+
+
+def relief_rgb(heights_m: np.ndarray, limit_mm: float) -> np.ndarray:
+    """BrBG RGB (uint8, shape + (3,)) of relief heights on -limit..+limit mm: raised
+    blue-green, lowered brown; zero heights (no relief there) get UNLOADED_RGB."""
+    mm = np.asarray(heights_m) * 1000.0
+    rgb = RELIEF_TABLE[_index(mm, -limit_mm, limit_mm)]
+    rgb[mm == 0.0] = UNLOADED_RGB
+    return rgb

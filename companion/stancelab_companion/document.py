@@ -54,6 +54,39 @@ class Ankle:
 
 
 @dataclass
+class Relief:
+    """A personal plantar relief (`model.config.relief`): heights over the foot frame, m,
+    positive raised, read bilinearly between nodes and zero outside them (crates/core
+    ReliefMap). Node (r, c) is at origin + (c, r) x pitch."""
+
+    origin_m: np.ndarray  # (2,)
+    pitch_m: float
+    heights_m: np.ndarray  # (rows, cols)
+
+    def height_m(self, xy_m: np.ndarray) -> np.ndarray:
+        """Heights at foot-frame plan points (n, 2), m: bilinear, 0 outside the raster."""
+        rows, cols = self.heights_m.shape
+        g = (np.asarray(xy_m, dtype=float) - self.origin_m) / self.pitch_m
+        with np.errstate(invalid="ignore"):
+            cr = np.floor(g)
+        inside = np.all(np.isfinite(g), axis=1) & np.all(g >= 0, axis=1)
+        inside &= (cr[:, 0] + 1 < cols) & (cr[:, 1] + 1 < rows)
+        out = np.zeros(len(g))
+        c, r = cr[inside, 0].astype(np.intp), cr[inside, 1].astype(np.intp)
+        fx, fy = g[inside, 0] - c, g[inside, 1] - r
+        h = self.heights_m
+        out[inside] = (
+            h[r, c] * (1 - fx) * (1 - fy) + h[r, c + 1] * fx * (1 - fy) + h[r + 1, c] * (1 - fx) * fy + h[r + 1, c + 1] * fx * fy
+        )
+        return out
+
+    @property
+    def nonzero(self) -> int:
+        """Nodes that carry a height."""
+        return int(np.count_nonzero(self.heights_m))
+
+
+@dataclass
 class Results:
     """One results document as numpy arrays."""
 
@@ -84,11 +117,23 @@ class Results:
     simulated_pa: np.ndarray  # (map frames, rows, cols)
     instants: list = field(default_factory=list)  # [(name, t_s)]
     ankle: Optional[Ankle] = None
+    relief: Optional[Relief] = None  # the model's; `positions_m` already include it
+
+    @property
+    def generic_positions_m(self) -> np.ndarray:
+        """The sole without the model's relief: the relief moves vertices only in z, by its
+        height under them (RESULTS.md, `model.config.relief`)."""
+        if self.relief is None:
+            return self.positions_m
+        out = self.positions_m.copy()
+        out[:, 2] -= self.relief.height_m(self.positions_m[:, :2])
+        return out
 
     @property
     def label(self) -> str:
-        """Menu label: model, subject and file."""
-        return f"{self.model_name} · {self.subject} ({Path(self.path).name})"
+        """Menu label: model (`+ relief` with a personal relief), subject and file."""
+        relief = " + relief" if self.relief is not None and self.relief.nonzero > 0 else ""
+        return f"{self.model_name}{relief} · {self.subject} ({Path(self.path).name})"
 
 
 def _get(obj: Any, key: str, where: str) -> Any:
@@ -142,6 +187,28 @@ def _frames(value: Any, where: str, n: int, size: int) -> np.ndarray:
     if arr.ndim != 2 or arr.shape != (n, size):
         raise ResultsFileError(f"`{where}` has shape {arr.shape}, expected ({n}, {size})")
     return arr
+
+
+def _relief(config: Any) -> Optional[Relief]:
+    """The relief of a model config, or None; checked like the rest of the document."""
+    if not isinstance(config, dict) or config.get("relief") is None:
+        return None
+    where = "model.config.relief"
+    r = config["relief"]
+    try:
+        rows, cols = int(_get(r, "rows", where)), int(_get(r, "cols", where))
+        pitch = float(_get(r, "pitch_m", where))
+    except (TypeError, ValueError) as e:
+        raise ResultsFileError(f"`{where}` has a field of the wrong type ({e})") from None
+    origin = _array(_get(r, "origin_m", where), f"{where}.origin_m", float)
+    heights = _array(_get(r, "heights_m", where), f"{where}.heights_m", float)
+    if origin.shape != (2,):
+        raise ResultsFileError(f"`{where}.origin_m` must be [x, y], m")
+    if not (pitch > 0) or not np.isfinite(pitch):
+        raise ResultsFileError(f"`{where}.pitch_m` is {pitch}, expected a positive node spacing, m")
+    if rows < 0 or cols < 0 or heights.shape != (rows * cols,):
+        raise ResultsFileError(f"`{where}.heights_m` has {heights.size} entries, expected rows x cols = {rows} x {cols}")
+    return Relief(origin_m=origin, pitch_m=pitch, heights_m=heights.reshape(rows, cols))
 
 
 def parse_results(doc: Any, path: str = "<results>") -> Results:
@@ -227,13 +294,15 @@ def parse_results(doc: Any, path: str = "<results>") -> Results:
             raise ResultsFileError(f"`ankle.triangles` names vertex {int(a_tri.max())} of {len(a_pos)}")
         ankle = Ankle(a_pos, a_tri, a_times, a_p)
 
+    config = _get(model, "config", "model")
+    relief = _relief(config)
     return Results(
         path=path,
         trial_file=str(_get(trial, "file", "trial")),
         subject=str(_get(trial, "subject", "trial")),
         side=str(_get(trial, "side", "trial")),
         model_name=str(_get(model, "name", "model")),
-        model_config=_get(model, "config", "model"),
+        model_config=config,
         positions_m=positions,
         triangles=triangles,
         triangle_segment=tri_seg,
@@ -252,6 +321,7 @@ def parse_results(doc: Any, path: str = "<results>") -> Results:
         simulated_pa=simulated_pa.reshape(-1, grid.rows, grid.cols),
         instants=instants,
         ankle=ankle,
+        relief=relief,
     )
 
 

@@ -2,7 +2,10 @@
 
 Scene (lab frame, z up, metres):
   /sole/foot, /sole/toes  the sole's two segments at their simulated poses, each triangle
-                          coloured by its element pressure on the shared kPa scale (viridis)
+                          coloured by its element pressure on the shared kPa scale (viridis),
+                          or each vertex by the personal relief under it (BrBG, mm)
+  /sole/generic/foot, /sole/generic/toes   the generic sole (the exported one without the
+                          model's relief) as a wireframe at the same poses (relief only)
   /ground/grid            the ground plane z = 0
   /ground/map             the pressure map at the sensor grid's placement: simulated,
                           measured or their difference
@@ -11,7 +14,8 @@ Scene (lab frame, z up, metres):
   /cop/simulated_path, /cop/measured_path   centre-of-pressure paths over the stance
   /ankle/talus            the talus coloured by cartilage pressure (ankle section only)
 GUI: results selector (several files), stance-time slider with the gait instants, play
-button, map toggle (simulated / measured / difference).
+button, map toggle (simulated / measured / difference), and for a model with a personal relief
+the sole colour (pressure / relief) and the generic sole's wireframe.
 """
 
 from __future__ import annotations
@@ -24,7 +28,15 @@ import numpy as np
 import trimesh
 import viser
 
-from .colors import UNLOADED_RGB, difference_rgba, nice_max_kpa, pressure_rgb, pressure_rgba
+from .colors import (
+    UNLOADED_RGB,
+    difference_rgba,
+    nice_limit_mm,
+    nice_max_kpa,
+    pressure_rgb,
+    pressure_rgba,
+    relief_rgb,
+)
 from .document import Results
 
 #: Arrow length per newton: 800 N (about body weight) draws 0.2 m.
@@ -34,6 +46,9 @@ PLAY_RATE = 0.25
 #: Opacity of loaded map cells (0-255).
 MAP_ALPHA = 200
 MAP_MODES = ("simulated", "measured", "difference")
+SOLE_COLOURS = ("pressure", "relief")
+#: The generic sole's wireframe colour.
+GENERIC_RGB = (90, 90, 90)
 SCENE_NODES = (
     "/sole/foot",
     "/sole/toes",
@@ -73,6 +88,34 @@ def _coloured_mesh(positions: np.ndarray, triangles: np.ndarray, rgb: np.ndarray
     return trimesh.Trimesh(corners, faces, vertex_colors=rgba, process=False)
 
 
+def _vertex_coloured_mesh(positions: np.ndarray, triangles: np.ndarray, rgb: np.ndarray) -> trimesh.Trimesh:
+    """A mesh with one colour per vertex (`rgb` indexed as `positions`), drawn from both sides."""
+    corners = positions[triangles].reshape(-1, 3)
+    faces = np.arange(len(corners)).reshape(-1, 3)
+    faces = np.vstack([faces, faces[:, ::-1]])
+    rgba = np.empty((len(corners), 4), dtype=np.uint8)
+    rgba[:, :3] = rgb[triangles].reshape(-1, 3)
+    rgba[:, 3] = 255
+    return trimesh.Trimesh(corners, faces, vertex_colors=rgba, process=False)
+
+
+def relief_summary(results: Results) -> str:
+    """One line naming the sole of a document: generic, or personalised with its relief's
+    nodes and range (mm)."""
+    relief = results.relief
+    if relief is None or relief.nonzero == 0:
+        return "sole: generic (parametric)"
+    lo, hi = float(relief.heights_m.min()) * 1000.0, float(relief.heights_m.max()) * 1000.0
+    return f"sole: personalised, relief {lo:+.1f} to {hi:+.1f} mm over {relief.nonzero} nodes"
+
+
+def vertex_relief_m(results: Results) -> np.ndarray:
+    """The relief's height under each sole vertex, m (zero without a relief)."""
+    if results.relief is None:
+        return np.zeros(len(results.positions_m))
+    return results.relief.height_m(results.positions_m[:, :2])
+
+
 class Companion:
     """A viser server showing results documents; `set_time` moves every node to a stance time."""
 
@@ -85,6 +128,10 @@ class Companion:
         self.playing = False
         self._play_thread: Optional[threading.Thread] = None
         self._talus: Optional[viser.GlbHandle] = None
+        self._generic: dict[str, viser.MeshHandle] = {}
+        self.personal = False
+        self.relief_limit_mm = 1.0
+        self.vertex_relief_m = np.zeros(0)
         server.scene.set_up_direction("+z")
         # No HDRI environment (it would be fetched from the network): plain lights instead.
         server.scene.configure_environment_map(None)
@@ -110,6 +157,16 @@ class Companion:
             self.render()
 
         self.map_mode.on_click(on_mode)
+        self.sole_colour = gui.add_button_group("Sole colour", SOLE_COLOURS)
+        self.sole_colour_value = SOLE_COLOURS[0]
+
+        def on_sole_colour(event: viser.GuiEvent) -> None:
+            self.sole_colour_value = str(event.target.value)
+            self.render()
+
+        self.sole_colour.on_click(on_sole_colour)
+        self.show_generic = gui.add_checkbox("Show generic sole", initial_value=False)
+        self.show_generic.on_update(lambda _: self.render())
         self.show_sole = gui.add_checkbox("Show sole", initial_value=True)
         self.show_map = gui.add_checkbox("Show map", initial_value=True)
         self.show_sole.on_update(lambda _: self.render())
@@ -162,6 +219,7 @@ class Companion:
             if doc.ankle is None and self._talus is not None:
                 self._talus.remove()
                 self._talus = None
+            self._show_relief(doc)
             self._make_slider(doc)
             self.server.initial_camera.look_at = (centre[0], centre[1], 0.0)
             self.server.initial_camera.position = (centre[0] - 0.18, centre[1] - 0.32, 0.26)
@@ -169,6 +227,34 @@ class Companion:
                 client.camera.look_at = (centre[0], centre[1], 0.0)
                 client.camera.position = (centre[0] - 0.18, centre[1] - 0.32, 0.26)
         self.render()
+
+    def _show_relief(self, doc: Results) -> None:
+        """The relief's controls and the generic sole's wireframe, for a document whose model
+        has a personal relief; removed otherwise."""
+        self.personal = doc.relief is not None and doc.relief.nonzero > 0
+        self.sole_colour.visible = self.personal
+        self.show_generic.visible = self.personal
+        for handle in self._generic.values():
+            handle.remove()
+        self._generic = {}
+        if not self.personal:
+            self.sole_colour_value = SOLE_COLOURS[0]
+            return
+        # The page's scale: the largest node height, on 1-2-5 mm steps.
+        self.relief_limit_mm = nice_limit_mm(float(np.max(np.abs(doc.relief.heights_m))) * 1000.0)
+        self.vertex_relief_m = vertex_relief_m(doc)
+        generic = doc.generic_positions_m
+        for seg, name in ((0, "foot"), (1, "toes")):
+            mask = doc.triangle_segment == seg
+            if mask.any():
+                self._generic[name] = self.server.scene.add_mesh_simple(
+                    f"/sole/generic/{name}",
+                    generic,
+                    doc.triangles[mask],
+                    color=GENERIC_RGB,
+                    wireframe=True,
+                    visible=False,
+                )
 
     @staticmethod
     def _rotate(angle_rad: float, v: np.ndarray) -> np.ndarray:
@@ -200,19 +286,27 @@ class Companion:
             k = _nearest(doc.times_s, t)
             colours = pressure_rgb(doc.pressure_pa[k], self.max_kpa)
             colours[doc.pressure_pa[k] <= 0.0] = UNLOADED_RGB
+            by_relief = self.personal and self.sole_colour_value == "relief"
+            vertex_colours = relief_rgb(self.vertex_relief_m, self.relief_limit_mm) if by_relief else None
             for seg, name in ((0, "foot"), (1, "toes")):
                 mask = doc.triangle_segment == seg
                 if not mask.any():
                     continue
                 position = doc.foot_position_m[k] if seg == 0 else doc.toes_position_m[k]
                 wxyz = doc.foot_wxyz[k] if seg == 0 else doc.toes_wxyz[k]
-                scene.add_mesh_trimesh(
-                    f"/sole/{name}",
-                    _coloured_mesh(doc.positions_m, doc.triangles[mask], colours[mask]),
-                    wxyz=wxyz,
-                    position=position,
-                    visible=bool(self.show_sole.value),
+                mesh = (
+                    _vertex_coloured_mesh(doc.positions_m, doc.triangles[mask], vertex_colours)
+                    if vertex_colours is not None
+                    else _coloured_mesh(doc.positions_m, doc.triangles[mask], colours[mask])
                 )
+                scene.add_mesh_trimesh(
+                    f"/sole/{name}", mesh, wxyz=wxyz, position=position, visible=bool(self.show_sole.value)
+                )
+                generic = self._generic.get(name)
+                if generic is not None:
+                    generic.wxyz = wxyz
+                    generic.position = position
+                    generic.visible = bool(self.show_generic.value)
 
             g = doc.grid
             f = _nearest(doc.map_times_s, t)
@@ -265,11 +359,16 @@ class Companion:
             sim_fz = doc.simulated.force_n[k][2]
             meas_fz = doc.measured.force_n[k][2]
             peak = float(np.max(doc.pressure_pa[k], initial=0.0)) / 1000.0
+            relief_line = ""
+            if by_relief:
+                relief_line = f"  \nsole colour: relief, -{self.relief_limit_mm:g} (lowered, brown) to +{self.relief_limit_mm:g} mm (raised, blue-green)"
             self.info.content = (
                 f"**{doc.model_name}** · {doc.subject} ({doc.side})  \n"
+                f"{relief_summary(doc)}  \n"
                 f"t = {doc.times_s[k]:.3f} s · map frame at {doc.map_times_s[f]:.3f} s  \n"
                 f"F<sub>z</sub> simulated {sim_fz:.0f} N · measured {meas_fz:.0f} N  \n"
                 f"peak element pressure {peak:.0f} kPa · scale 0-{self.max_kpa:.0f} kPa (viridis)"
+                + relief_line
                 + ankle_line
             )
 

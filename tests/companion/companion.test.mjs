@@ -1,14 +1,15 @@
-// The Python companion (companion/, viser) in headless Chromium: `stancelab export` writes two
-// results documents (dem with the ankle view, and neptune) of the example trial, the companion serves them on a free
-// local port, and the page must show the scene nodes and the GUI the companion built, with no
-// request leaving the machine. Screenshot: test-output/companion.png.
+// The Python companion (companion/, viser) in headless Chromium: `stancelab export` writes three
+// results documents of the example trial (dem with the ankle view, neptune, and dem with a
+// personal plantar relief), the companion serves them on a free local port, and the page must
+// show the scene nodes and the GUI the companion built, with no request leaving the machine.
+// Screenshots: test-output/companion.png, test-output/companion-relief.png.
 //
 // Needs the companion's Python (scripts/setup.sh --companion makes the venv; or set
 // STANCELAB_COMPANION_PYTHON) and the CLI binary (STANCELAB, default target/debug/stancelab).
 
 import assert from 'node:assert/strict';
 import { execFileSync, spawn } from 'node:child_process';
-import { existsSync, mkdirSync } from 'node:fs';
+import { existsSync, mkdirSync, writeFileSync } from 'node:fs';
 import { createServer } from 'node:net';
 import { homedir } from 'node:os';
 import { join } from 'node:path';
@@ -48,6 +49,26 @@ const SCENE_NODES = [
   '/cop/measured_path',
   '/ankle/talus', // the dem document carries the ankle section
 ];
+
+/** The relief document's extra nodes: the generic sole's wireframe (scene.py). */
+const RELIEF_NODES = ['/sole/generic/foot', '/sole/generic/toes'];
+
+/**
+ * A model with a personal relief over a 0.27 x 0.12 m plan around the example's foot: the
+ * midfoot raised 4 mm, the metatarsal heads lowered 1.5 mm, in bands across the sole.
+ * @param {string} path where to write it
+ */
+function writeReliefModel(path) {
+  const [cols, rows, pitch] = [56, 25, 0.005];
+  const heights = [];
+  for (let r = 0; r < rows; r += 1) {
+    for (let c = 0; c < cols; c += 1) {
+      const x = (c * pitch) / 0.26;
+      heights.push(0.004 * Math.exp(-(((x - 0.45) / 0.08) ** 2)) - 0.0015 * Math.exp(-(((x - 0.72) / 0.05) ** 2)));
+    }
+  }
+  writeFileSync(path, JSON.stringify({ relief: { origin_m: [0, -0.06], pitch_m: pitch, cols, rows, heights_m: heights } }));
+}
 
 /** @returns {Promise<number>} a port free on 127.0.0.1 right now */
 function freePort() {
@@ -122,16 +143,20 @@ test('the companion shows the sole, the maps, the forces and its GUI in headless
   const summary = exportResults(dem, ['--law', 'dem', '--ankle']);
   assert.equal(summary.ankle, true);
   exportResults(neptune, ['--law', 'neptune']);
+  const reliefModel = join(OUTPUT_DIR, 'relief.model.json');
+  writeReliefModel(reliefModel);
+  const personal = join(OUTPUT_DIR, 'example.relief.results.json');
+  assert.equal(exportResults(personal, ['--model', reliefModel]).relief, true);
 
   const port = await freePort();
   const started = performance.now();
-  const companion = startCompanion([dem, neptune], port);
+  const companion = startCompanion([dem, neptune, personal], port);
   t.after(() => {
     if (companion.child.exitCode === null) companion.child.kill('SIGKILL');
   });
   const url = await companion.url;
   const startupMs = performance.now() - started;
-  t.diagnostic(`companion start-up (2 documents, the first ${summary.bytes} bytes): ${startupMs.toFixed(0)} ms`);
+  t.diagnostic(`companion start-up (3 documents, the first ${summary.bytes} bytes): ${startupMs.toFixed(0)} ms`);
   assert.match(url, new RegExp(`^http://127\\.0\\.0\\.1:\\d+$`));
 
   const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: CHROMIUM_ARGS });
@@ -211,6 +236,34 @@ test('the companion shows the sole, the maps, the forces and its GUI in headless
   await page.getByRole('button', { name: 'measured', exact: true }).click();
   await page.waitForTimeout(1000);
   await page.screenshot({ path: join(REPO_ROOT, 'test-output', 'companion.png') });
+  /** @param {string[]} names @param {boolean} present */
+  const nodes = (names, present) =>
+    page.waitForFunction(
+      ({ names, present }) => {
+        const tree = /** @type {any} */ (window).__viserSceneTree.getState();
+        return names.every((name) => name in tree === present);
+      },
+      { names, present },
+      { timeout: 30_000 },
+    );
+  await nodes(RELIEF_NODES, false);
+
+  // The relief document: the personalised sole, its relief as vertex colours on demand, and
+  // the generic sole's wireframe; another document removes them again.
+  await page.getByRole('combobox').first().click();
+  await page.getByRole('option', { name: /^dem \+ relief · / }).click();
+  const reliefInfo = page.locator('p', { hasText: /^dem · [^\n]*\nsole: personalised, relief -1\.5 to \+4\.0 mm over \d+ nodes/ }).first();
+  await reliefInfo.waitFor({ timeout: 30_000 });
+  await nodes(RELIEF_NODES, true);
+  await page.getByRole('button', { name: 'relief', exact: true }).click();
+  await page.locator('p', { hasText: /sole colour: relief, -5 \(lowered, brown\) to \+5 mm \(raised, blue-green\)/ }).first().waitFor({ timeout: 30_000 });
+  await page.getByText('Show generic sole', { exact: true }).click();
+  await page.waitForTimeout(1000);
+  await page.screenshot({ path: join(REPO_ROOT, 'test-output', 'companion-relief.png') });
+  await page.getByRole('combobox').first().click();
+  await page.getByRole('option', { name: /^neptune · / }).click();
+  await page.locator('p', { hasText: /^neptune · [^\n]*\nsole: generic \(parametric\)/ }).first().waitFor({ timeout: 30_000 });
+  await nodes(RELIEF_NODES, false);
 
   assert.deepEqual(problems, [], problems.join('\n'));
   const exited = new Promise((resolve) => companion.child.once('exit', (code) => resolve(code)));
