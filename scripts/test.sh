@@ -67,7 +67,10 @@ stage_test_companion() {
 
 # The foreign trial generator (tests/peer/foreign, numpy only): its unit tests. The suite that
 # runs the diagnosis on its trials is tests/peer/foreign/run_suite.sh (minutes; not in CI).
-stage_test_foreign() { "$COMPANION_VENV/bin/python" -m unittest discover -s tests/peer/foreign -p 'test_*.py'; }
+stage_test_foreign() {
+  "$COMPANION_VENV/bin/python" -m unittest discover -s tests/peer/foreign -p 'test_*.py'
+  "$COMPANION_VENV/bin/python" -m unittest discover -s tests/peer/real_stances -p 'test_*.py'
+}
 
 STAGES=(fmt clippy doc check-wasm32 test-native test-wasm build-wasm check-js test-node test-browser test-companion test-foreign)
 

@@ -266,7 +266,12 @@ pub fn fit_shape(
     relief.validate().map_err(|e| DiagnoseError::Data {
         reason: format!("the fitted relief is invalid: {e}"),
     })?;
-    model.relief = Some(relief);
+    // No step kept: the model as it came (no all-zero raster).
+    model.relief = if relief.is_zero() {
+        current.model.relief.clone()
+    } else {
+        Some(relief)
+    };
     let starts = starts_for(&model, &current.effects, objective.max_measured_pa);
     fit(forward, objective, &model, &current.effects, &starts, lm)
 }
