@@ -6,7 +6,9 @@ use std::path::PathBuf;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde::Serialize;
-use stancelab_synth::{generate_cohort, synthesize, truth_json, CohortOptions, TruthModel};
+use stancelab_synth::{
+    generate_cohort, synthesize_hidden, truth_json, CohortOptions, HiddenEffects, TruthModel,
+};
 use stancelab_trial::write_bundle;
 
 use crate::io;
@@ -18,6 +20,11 @@ pub struct SynthArgs {
     /// healthy subject.
     #[arg(long)]
     pub model: Option<PathBuf>,
+    /// Effects hidden in the truth simulation beyond the model (a `HiddenEffects` JSON, e.g. the
+    /// `hidden` of a truth file: thickness_exponent, geometry_offset, extra_mtp_rad, relief).
+    /// The trial does not show them; the truth records them.
+    #[arg(long)]
+    pub hidden: Option<PathBuf>,
     /// Noise seed (for --cohort: the cohort seed).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -28,7 +35,7 @@ pub struct SynthArgs {
     #[arg(long, required_unless_present = "cohort")]
     pub truth: Option<PathBuf>,
     /// Write seed 000's cohort instead: DIR/subject_XX.stlb and DIR/truth/subject_XX.json.
-    #[arg(long, conflicts_with_all = ["model", "out", "truth"])]
+    #[arg(long, conflicts_with_all = ["model", "hidden", "out", "truth"])]
     pub cohort: Option<PathBuf>,
     /// Healthy subjects of --cohort.
     #[arg(long, default_value_t = 10)]
@@ -72,22 +79,32 @@ pub fn run(args: &SynthArgs) -> Result<serde_json::Value> {
         }
         None => TruthModel::healthy_default(),
     };
+    let hidden = match &args.hidden {
+        Some(path) => {
+            let bytes = io::read_bytes(path)?;
+            serde_json::from_slice::<HiddenEffects>(&bytes)
+                .with_context(|| format!("{}: not a hidden-effects JSON", path.display()))?
+        }
+        None => HiddenEffects::default(),
+    };
     if let Some(frames) = args.frames {
         model.walking.frames = frames;
     }
     Ok(serde_json::to_value(write_one(
-        &model, args.seed, out, truth_path,
+        &model, &hidden, args.seed, out, truth_path,
     )?)?)
 }
 
 fn write_one(
     model: &TruthModel,
+    hidden: &HiddenEffects,
     seed: u64,
     out: &std::path::Path,
     truth_path: &std::path::Path,
 ) -> Result<TrialOut> {
-    let (trial, truth) = synthesize(model, seed)
+    let synthesis = synthesize_hidden(model, hidden, seed)
         .with_context(|| format!("synthesising subject {}", model.subject.id))?;
+    let (trial, truth) = (synthesis.trial, synthesis.truth);
     let bytes = write_bundle(&trial).with_context(|| format!("writing {}", out.display()))?;
     io::write_bytes(out, &bytes)?;
     io::write_bytes(truth_path, truth_json(&truth).as_bytes())?;
@@ -118,6 +135,7 @@ fn cohort(args: &SynthArgs, dir: &std::path::Path) -> Result<serde_json::Value> 
         let stem = format!("subject_{:02}", i + 1);
         subjects.push(write_one(
             &member.model,
+            &HiddenEffects::default(),
             member.seed,
             &dir.join(format!("{stem}.stlb")),
             &truth_dir.join(format!("{stem}.json")),

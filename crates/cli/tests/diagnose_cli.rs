@@ -20,23 +20,90 @@ fn stancelab(args: &[&str]) -> (i32, String, String) {
 
 /// A synthetic trial in a scratch directory of this test process.
 fn trial(name: &str) -> PathBuf {
+    trial_hiding(name, None, None)
+}
+
+/// A synthetic trial of the truth `model` (a `TruthModel` JSON; default: the healthy default)
+/// whose simulation hides `hidden` (a `HiddenEffects` JSON).
+fn trial_hiding(
+    name: &str,
+    model: Option<&serde_json::Value>,
+    hidden: Option<&serde_json::Value>,
+) -> PathBuf {
     let dir = std::env::temp_dir().join(format!(
         "stancelab-diagnose-cli-{}-{name}",
         std::process::id()
     ));
     std::fs::create_dir_all(&dir).unwrap();
     let (out, truth) = (dir.join("trial.stlb"), dir.join("truth.json"));
-    let (code, _, err) = stancelab(&[
-        "synth",
-        "--out",
-        out.to_str().unwrap(),
-        "--truth",
-        truth.to_str().unwrap(),
-        "--seed",
-        "5",
-    ]);
+    let mut args = vec![
+        "synth".to_string(),
+        "--out".into(),
+        out.to_str().unwrap().into(),
+        "--truth".into(),
+        truth.to_str().unwrap().into(),
+        "--seed".into(),
+        "5".into(),
+    ];
+    if let Some(model) = model {
+        let path = dir.join("model.json");
+        std::fs::write(&path, model.to_string()).unwrap();
+        args.extend(["--model".into(), path.to_str().unwrap().into()]);
+    }
+    if let Some(hidden) = hidden {
+        let path = dir.join("hidden.json");
+        std::fs::write(&path, hidden.to_string()).unwrap();
+        args.extend(["--hidden".into(), path.to_str().unwrap().into()]);
+    }
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let (code, _, err) = stancelab(&args);
     assert_eq!(code, 0, "{err}");
+    if let Some(hidden) = hidden {
+        let truth: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(&truth).unwrap()).unwrap();
+        assert_eq!(&truth["hidden"]["relief"], &hidden["relief"]);
+    }
     out
+}
+
+/// A plantar relief for the default subject (right foot, 284 x 106 mm) in the `HiddenEffects`
+/// JSON: a higher medial arch, a lower first head and hallux, higher lateral heads (Gaussian
+/// bumps of SD 14 mm on a 4 mm raster).
+fn hidden_relief() -> serde_json::Value {
+    let (length, width, pitch) = (0.284_f64, 0.106_f64, 0.004_f64);
+    let bumps = [
+        (0.45, 0.25, 0.004),
+        (0.72, 0.27, -0.002),
+        (0.90, 0.23, -0.002),
+        (0.66, -0.40, 0.0015),
+    ];
+    let origin = [0.0, -0.6 * width];
+    let cols = (length / pitch).ceil() as usize + 1;
+    let rows = (1.2 * width / pitch).ceil() as usize + 1;
+    let sd = 0.05 * length;
+    let mut heights = Vec::with_capacity(rows * cols);
+    for r in 0..rows {
+        for c in 0..cols {
+            let (x, y) = (origin[0] + c as f64 * pitch, origin[1] + r as f64 * pitch);
+            let h: f64 = bumps
+                .iter()
+                .map(|(u, v, h)| {
+                    let (dx, dy) = (x - u * length, y - v * width);
+                    h * (-(dx * dx + dy * dy) / (2.0 * sd * sd)).exp()
+                })
+                .sum();
+            heights.push(h);
+        }
+    }
+    serde_json::json!({
+        "relief": {
+            "origin_m": origin,
+            "pitch_m": pitch,
+            "cols": cols,
+            "rows": rows,
+            "heights_m": heights,
+        }
+    })
 }
 
 /// The fitted k and c come back within 2 % and 5 % of the truth (the truth's own model under
@@ -118,18 +185,24 @@ fn diagnose_resampled_names_damping() {
     assert!(v["unexplained"].is_null(), "{}", v["unexplained"]);
 }
 
-/// The default sole is the personalised one: its calibration and fitted relief are in the
-/// output, its held-out error is no worse than the generic sole's, and the final model carries
-/// the relief; `--sole generic` leaves both out.
+/// On an undamped foot whose relief is not the parametric sole's, the default (personalised)
+/// sole fits a relief: its calibration and relief are in the output, its held-out error is at
+/// most 70 % of the generic sole's (47 % when this was written), and the final model carries
+/// the relief; `--sole generic` leaves both out and starts from the same generic fit.
 #[test]
 fn diagnose_reports_the_personal_sole() {
-    let path = trial("diagnose-sole");
+    let truth = trial("diagnose-sole-truth").with_file_name("truth.json");
+    let mut model = serde_json::from_slice::<serde_json::Value>(&std::fs::read(truth).unwrap())
+        .unwrap()["model"]
+        .clone();
+    model["law"]["dissipation_s_per_m"] = 0.0.into();
+    let path = trial_hiding("diagnose-sole", Some(&model), Some(&hidden_relief()));
     let (code, out, err) = stancelab(&["diagnose", path.to_str().unwrap(), "--json"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let personal = v["personalised"]["rmse_held_out_kpa"].as_f64().unwrap();
     let generic = v["base"]["rmse_held_out_kpa"].as_f64().unwrap();
-    assert!(personal <= 1.01 * generic, "{personal} vs {generic}");
+    assert!(personal <= 0.7 * generic, "{personal} vs {generic}");
     let relief = &v["personalised"]["model"]["relief"];
     let (rows, cols) = (
         relief["rows"].as_u64().unwrap(),
@@ -155,5 +228,6 @@ fn diagnose_reports_the_personal_sole() {
         "{}",
         v["final_model"]
     );
-    assert_eq!(v["steps"][0]["effect"], "damping", "{}", v["steps"]);
+    let g = v["base"]["rmse_held_out_kpa"].as_f64().unwrap();
+    assert!((g - generic).abs() <= 1e-9 * generic, "{g} vs {generic}");
 }

@@ -57,12 +57,10 @@ fn options(sole: SoleShape) -> DiagnoseOptions {
 }
 
 /// On the generic sole the foot's own relief leaves a misfit well above what the truth leaves.
-/// The personal relief names nothing, closes at least a quarter of the gap to the truth from
-/// foot flat to heel rise (20-75 % of stance; 37 % when this was written), keeps the whole
-/// stance's held-out error from rising, and lowers the fitted sole where the hidden relief
-/// does (first head and hallux) against where it raises it (the lateral heads). Push-off,
-/// where a narrow contact strip moves with small relief changes, stays far above the truth:
-/// the fit recovers the relief's pattern, not its full size.
+/// The personal relief names nothing, closes at least half of the gap to the truth over the
+/// whole stance's held-out frames and from foot flat to heel rise (20-75 % of stance; 79 % and
+/// 78 % when this was written), and lowers the fitted sole where the hidden relief does (first
+/// head and hallux) against where it raises it (the lateral heads).
 #[test]
 fn a_personal_relief_fits_a_foot_that_is_not_the_parametric_one() {
     let (case, relief) = case(vec![]);
@@ -88,17 +86,14 @@ fn a_personal_relief_fits_a_foot_that_is_not_the_parametric_one() {
         lateral * 1e3
     );
     assert!(g > 1.5 * truth, "generic {g} vs truth {truth}");
-    assert!(
-        p.rmse_held_out_kpa <= 1.01 * g,
-        "personal {} vs generic {g}",
-        p.rmse_held_out_kpa
-    );
+    let closed = (g - p.rmse_held_out_kpa) / (g - truth);
+    assert!(closed > 0.5, "held-out gap closed {closed}");
     assert!(
         mid_generic > 1.5 * mid_truth,
         "generic {mid_generic} vs truth {mid_truth}"
     );
     let closed = (mid_generic - mid_personal) / (mid_generic - mid_truth);
-    assert!(closed > 0.25, "mid-stance gap closed {closed}");
+    assert!(closed > 0.5, "mid-stance gap closed {closed}");
     assert!(d.steps.is_empty(), "named {:?}", personal.named());
     assert!(
         lateral > head + 5e-4 && lateral > hallux + 5e-4,
@@ -107,7 +102,9 @@ fn a_personal_relief_fits_a_foot_that_is_not_the_parametric_one() {
 }
 
 /// A hidden sensor blur on that foot is still named first on the personal sole: the static
-/// relief does not take up a per-frame spread.
+/// relief does not take up a per-frame spread. (A second, spurious thickness-stiffness follows
+/// it when this was written: the relief refitted after the blur leaves a residual that the
+/// thickness law takes up.)
 #[test]
 fn an_effect_on_a_personal_foot_is_still_named() {
     let (case, relief) = case(vec![Effect::SensorBlur]);

@@ -41,11 +41,13 @@ fn early_and_late(prepared: &PreparedTrial, frames_pa: &[f64], share: f64) -> (f
     (sum(s.first..s.first + n), sum(s.end - n..s.end))
 }
 
-/// Raising the heel carries the same load (the load-driven solve keeps the measured total
+/// Raising the middle of the heel pad (the relief's heights are up, away from the ground)
+/// flattens its curvature: the same load (the load-driven solve keeps the measured total
 /// force: frame totals within 1 %, and the heel-strike maps' summed pressure within 2 %) on a
-/// smaller, more pressed heel patch: a smaller contact area and a higher peak at heel strike.
+/// larger heel patch: at least 10 % more contact area at heel strike (15 % when this was
+/// written) and no higher peak over the first sixth of the stance (1 % lower).
 #[test]
-fn a_raised_heel_concentrates_the_heel_load() {
+fn a_raised_heel_centre_spreads_the_heel_load() {
     let prepared = prepared();
     let flat = ModelConfig::default();
     let mut raised = flat.clone();
@@ -68,8 +70,9 @@ fn a_raised_heel_concentrates_the_heel_load() {
         a.result.frames[k].contact_area_m2,
         b.result.frames[k].contact_area_m2,
     );
+    println!("heel-strike contact {area_a} -> {area_b} m2");
     assert!(
-        area_b < 0.9 * area_a,
+        area_b > 1.1 * area_a,
         "heel-strike contact {area_a} -> {area_b} m2"
     );
     let m = prepared.measured();
@@ -82,7 +85,8 @@ fn a_raised_heel_concentrates_the_heel_load() {
             .fold(0.0, f64::max)
     };
     let (pa, pb) = (peak(&a.simulated.frames_pa), peak(&b.simulated.frames_pa));
-    assert!(pb > 1.1 * pa, "heel-strike peak {pa} -> {pb}");
+    println!("heel-strike peak {pa} -> {pb} Pa");
+    assert!(pb < pa, "heel-strike peak {pa} -> {pb}");
 }
 
 /// A relief out of range or of the wrong shape is the model's error, naming the relief.
