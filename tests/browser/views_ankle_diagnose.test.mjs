@@ -91,14 +91,26 @@ test('the Diagnose panel runs in a worker, cancels, and sets the page model', as
 
 /**
  * After a diagnosis on the example (default: personalised sole): the panel names the sole the
- * final model runs on with the held-out RMSE on the generic and on the personal sole, and
- * draws the final model's relief over the sole outline the module gives, on its own scale.
+ * final model runs on. With no relief fitted (on the example the named damping brings the
+ * error to the noise floor) it gives the generic sole's held-out RMSE and draws no map;
+ * with one, the held-out RMSE on the generic and on the personal sole, and the final model's
+ * relief over the sole outline the module gives, on its own scale.
  * @param {import('playwright-core').Page} page
  * @param {any} model the page's model after the diagnosis
  */
 async function checkSoleSection(page, model) {
   const sole = (await page.locator('#panel-diagnose [data-role="sole"]').textContent()) ?? '';
   console.log(`diagnose sole: ${sole}`);
+  // No relief fitted (the catalogue explained the misfit down to the noise floor): the panel
+  // says so with the generic sole's error, draws no map, and the page model has no relief.
+  const generic_only = /^Sole: generic \(the parametric sole, no relief fitted\)\. Held-out RMSE on the generic sole ([\d.]+) kPa\.$/.exec(sole);
+  if (generic_only !== null) {
+    const g = Number(generic_only[1]);
+    assert.ok(g > 0.5 && g < 200, sole);
+    assert.equal(await page.locator('#panel-diagnose canvas.relief-map').count(), 0);
+    assert.equal(model.relief ?? null, null, 'no relief on the page model');
+    return;
+  }
   const rmse = /generic sole ([\d.]+) kPa, (?:on the personal sole|with the personal fit) ([\d.]+) kPa/.exec(sole);
   assert.ok(rmse !== null, sole);
   const [generic, personal] = [Number(rmse[1]), Number(rmse[2])];

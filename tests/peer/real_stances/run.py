@@ -227,6 +227,14 @@ def unexplained_cell(u):
     return f"{u.get('region') or 'n/a'}, {when}, {fmt(u.get('ratio_to_floor'), 1)}x floor"
 
 
+def relief_cell(relief):
+    """The final model's personal relief: its raster and largest height, or "none"."""
+    if not relief or not relief.get("heights_m"):
+        return "none"
+    top = max(abs(h) for h in relief["heights_m"])
+    return f"{relief['cols']} x {relief['rows']} nodes, max {top * 1e3:.1f} mm"
+
+
 def fmt_range(r, digits=2):
     return "n/a" if r is None else f"{fmt(r[0], digits)} - {fmt(r[1], digits)}"
 
@@ -249,8 +257,11 @@ def markdown_table(headers, rows):
 def final_model_flags(model):
     """`compare` flags that give the diagnosis's final model, or None when compare cannot express it.
 
-    compare takes a law and its k and c but no named effects (it has no --model).
+    compare takes a law and its k and c but no named effects and no personal relief (it has no
+    --model).
     """
+    if model.get("relief"):
+        return None
     law = model.get("law", {})
     effects = model.get("effects", {})
     if law.get("kind") != "linear" or model.get("regional_stiffness"):
@@ -675,6 +686,7 @@ def render_report(run):
                         f"{fmt(s['foot_length_mm'], 1)} x {fmt(s['foot_width_mm'], 1)}",
                         ", ".join(s["effects"]) or "none",
                         unexplained_cell(u),
+                        relief_cell((s.get("final_model") or {}).get("relief")),
                         fmt(s["base_rmse_kpa"], 1),
                         fmt(s["final_rmse_kpa"], 1),
                         f"{fmt(s['floor_kpa'], 2)} / {fmt(s['sd_kpa'], 2)}",
@@ -693,6 +705,7 @@ def render_report(run):
                         "foot L x W, mm",
                         "effects named",
                         "unexplained (region, tenth, ratio)",
+                        "personal relief",
                         "base RMSE, kPa",
                         "final RMSE, kPa",
                         "floor / sd, kPa",

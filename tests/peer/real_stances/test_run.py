@@ -205,6 +205,21 @@ class FinalModelFlags(unittest.TestCase):
         m["law"]["kind"] = "neptune"
         self.assertIsNone(run.final_model_flags(m))
 
+    def test_a_personal_relief_cannot_be_given_to_compare(self):
+        m = self.plain()
+        m["relief"] = {"origin_m": [0.0, -0.05], "pitch_m": 0.005, "cols": 2, "rows": 1, "heights_m": [0.0, 0.001]}
+        self.assertIsNone(run.final_model_flags(m))
+
+
+class ReliefCell(unittest.TestCase):
+    def test_no_relief(self):
+        self.assertEqual(run.relief_cell(None), "none")
+        self.assertEqual(run.relief_cell({"heights_m": []}), "none")
+
+    def test_raster_and_largest_height(self):
+        relief = {"cols": 3, "rows": 2, "heights_m": [0.0, -0.0025, 0.001, 0.0, 0.0, 0.0]}
+        self.assertEqual(run.relief_cell(relief), "3 x 2 nodes, max 2.5 mm")
+
 
 if __name__ == "__main__":
     unittest.main()
