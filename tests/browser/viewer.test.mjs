@@ -56,8 +56,12 @@ test('the viewer opens the synthetic example, scrubs to each instant and shows t
     await page.screenshot({ path: join(OUTPUT_DIR, `viewer-${instant.name}.png`) });
   }
 
-  // Play advances the frames by itself (speed 1x) until paused.
-  await page.selectOption('#speed', '1');
+  // Play advances the frames by itself until paused. From the first frame at 0.1x the stance
+  // plays for several seconds, so the pause below cannot race the end of the stance (which
+  // pauses by itself).
+  await page.selectOption('#speed', '0.1');
+  await page.locator('#frame').fill('0');
+  assert.equal(await page.evaluate(() => /** @type {any} */ (window).stancelab.viewer.frame), 0);
   const playFrom = await page.evaluate(() => /** @type {any} */ (window).stancelab.viewer.frame);
   await page.click('#play');
   assert.equal(await page.getAttribute('#play', 'aria-pressed'), 'true');
