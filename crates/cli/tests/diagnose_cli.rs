@@ -231,3 +231,34 @@ fn diagnose_reports_the_personal_sole() {
     let g = v["base"]["rmse_held_out_kpa"].as_f64().unwrap();
     assert!((g - generic).abs() <= 1e-9 * generic, "{g} vs {generic}");
 }
+
+/// On a damped foot with a hidden relief (the healthy default's 1 s/m) the catalogue names
+/// nothing (damping explains under half of the excess over the floor), and the relief fitted
+/// without the damping lowers the fitted frames' error but not the held-out one: it is reported
+/// as `personalised` and not kept, so the final model stays on the parametric sole.
+#[test]
+fn diagnose_keeps_no_relief_that_does_not_hold_out() {
+    let path = trial_hiding("diagnose-sole-damped", None, Some(&hidden_relief()));
+    let (code, out, err) = stancelab(&["diagnose", path.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let generic = v["base"]["rmse_held_out_kpa"].as_f64().unwrap();
+    let personal = &v["personalised"];
+    assert!(personal["model"]["relief"].is_object(), "{personal}");
+    let held = personal["rmse_held_out_kpa"].as_f64().unwrap();
+    let fit = personal["rmse_fit_kpa"].as_f64().unwrap();
+    assert!(held >= generic, "personal {held} vs generic {generic}");
+    assert!(
+        fit < 0.8 * v["base"]["rmse_fit_kpa"].as_f64().unwrap(),
+        "fitted frames {fit}"
+    );
+    assert!(
+        v["final_model"].get("relief").is_none(),
+        "{}",
+        v["final_model"]
+    );
+    assert_eq!(
+        v["final_calibration"]["rmse_held_out_kpa"].as_f64(),
+        Some(generic)
+    );
+}

@@ -146,7 +146,7 @@ fn report(outcomes: &[suite::Outcome], planned: usize, sole: SoleShape) -> Strin
             .filter(|o| o.diagnosis.unexplained.is_some())
             .count();
         println!(
-            "Sole: `{}`, a personal relief fitted in {} / {} cases (`SUITE_SOLE=generic` or `personalised` picks one). \
+            "Sole: `{}`, a personal relief fitted in {} / {} cases and kept (it lowered the held-out error) in {} (`SUITE_SOLE=generic` or `personalised` picks one). \
              Naming rule: `{}` (`SUITE_NAMING=relative-gain` or `resampled` picks one). Noise floor estimated \
              from the measured maps alone / truth model's own held-out RMSE: {:.2}-{:.2} (median {:.2}). \
              Cases reported `unexplained`: {unexplained} / {}.\n",
@@ -159,6 +159,10 @@ fn report(outcomes: &[suite::Outcome], planned: usize, sole: SoleShape) -> Strin
                 .filter(|o| o.diagnosis.personalised.is_some())
                 .count(),
             outcomes.len(),
+            outcomes
+                .iter()
+                .filter(|o| o.diagnosis.final_model.relief.is_some())
+                .count(),
             serde_json::to_value(first.diagnosis.naming_rule)
                 .ok()
                 .and_then(|v| v.as_str().map(str::to_owned))

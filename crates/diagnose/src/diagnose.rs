@@ -248,8 +248,9 @@ pub struct Diagnosis {
     pub base: Calibration,
     /// The shape calibration ([`SoleShape::Personalised`]), when the parametric sole left a
     /// misfit above the floor that no effect explained: `k` and the personal relief fitted
-    /// together on the model of that moment (`steps` named before it are in it); the search
-    /// went on from it.
+    /// together on the model of that moment (`steps` named before it are in it). The search
+    /// went on from it when it lowered the held-out error; otherwise the model stayed on the
+    /// parametric sole (`final_model` has no relief).
     pub personalised: Option<Calibration>,
     /// Effects named, in order.
     pub steps: Vec<Step>,
@@ -599,7 +600,7 @@ pub fn diagnose_with_progress(
     );
     let base = calibrate_base(&forward, &objective, model, options, progress)?;
     let mut personalised: Option<Calibration> = None;
-    let mut shape_tried = false;
+    let mut relief_kept = false;
     let mut current = base.clone();
     let mut steps = Vec::new();
     loop {
@@ -664,13 +665,17 @@ pub fn diagnose_with_progress(
             .filter(|((c, _), r)| accepted(options, ceiling, c.effect, r, min_gain(c.effect)))
             .map(|((c, next), _)| (c.clone(), next));
         let Some((best, next)) = chosen else {
-            // Nothing in the catalogue explains what the parametric sole leaves above the
-            // floor: fit the foot's own relief and look again from it.
+            // Nothing in the catalogue explains what the parametric sole leaves above the floor:
+            // fit the foot's own relief and look again from it if it lowers the held-out error,
+            // as an effect must (it can fit the fitted frames' push-off and not hold between).
             let above = current.rmse_held_out_kpa > options.floor_factor * noise.floor_kpa;
-            if options.sole == SoleShape::Personalised && !shape_tried && above {
-                shape_tried = true;
+            // (Tried once: `personalised` is set when a relief was fitted; without one the
+            // diagnosis returns below.)
+            if options.sole == SoleShape::Personalised && personalised.is_none() && above {
                 personalised = personal_sole(&forward, &objective, &current, options, progress)?;
-                if let Some(shaped) = &personalised {
+                let held = current.rmse_held_out_kpa;
+                if let Some(shaped) = personalised.as_ref().filter(|s| s.rmse_held_out_kpa < held) {
+                    relief_kept = true;
                     current = shaped.clone();
                     continue;
                 }
@@ -698,7 +703,7 @@ pub fn diagnose_with_progress(
         };
         // The relief was fitted without the named effect and may have taken up part of it:
         // refit it with the effect in (the effect's parameters refitted with k on it).
-        let next = if personalised.is_some() {
+        let next = if relief_kept {
             reshape(&forward, &objective, next, options)?
         } else {
             next
