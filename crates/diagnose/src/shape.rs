@@ -23,6 +23,7 @@
 //! parameters are refitted on the final relief.
 
 use glam::DVec2;
+use stancelab_core::geometry::sole::{ring_contains, ring_distance};
 use stancelab_core::geometry::ReliefMap;
 use stancelab_pipeline::{ModelConfig, Param, DEFAULT_STIFFNESS_PA_PER_M};
 
@@ -100,32 +101,6 @@ pub fn fit_shape(
     fit(forward, objective, &model, &current.effects, &starts, lm)
 }
 
-/// Even-odd test of `p` against the closed polygon `ring`.
-fn inside(ring: &[DVec2], p: DVec2) -> bool {
-    let mut c = false;
-    let n = ring.len();
-    for i in 0..n {
-        let (a, b) = (ring[i], ring[(i + n - 1) % n]);
-        if (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x {
-            c = !c;
-        }
-    }
-    c
-}
-
-/// Distance from `p` to the closed polygon `ring`'s edges.
-fn distance_to(ring: &[DVec2], p: DVec2) -> f64 {
-    let n = ring.len();
-    (0..n)
-        .map(|i| {
-            let (a, b) = (ring[i], ring[(i + 1) % n]);
-            let ab = b - a;
-            let t = ((p - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
-            p.distance(a + t * ab)
-        })
-        .fold(f64::INFINITY, f64::min)
-}
-
 /// The smooth basis of the relief: Gaussian bumps of SD half the spacing centred on a
 /// `spacing_m` grid over the sole's outline (the centres within half a spacing of it), each
 /// sampled at the nodes of `relief` (row-major node weights per bump, the small ones dropped).
@@ -144,7 +119,7 @@ fn bump_basis(outline: &[DVec2], relief: &ReliefMap, spacing_m: f64) -> Vec<Vec<
     for j in 0..=ny {
         for i in 0..=nx {
             let c = DVec2::new(lo.x + i as f64 * dx, lo.y + j as f64 * dy);
-            let near = inside(outline, c) || distance_to(outline, c) < 0.5 * spacing_m;
+            let near = ring_contains(outline, c) || ring_distance(outline, c) < 0.5 * spacing_m;
             if !near {
                 continue;
             }
@@ -237,8 +212,8 @@ mod tests {
             DVec2::new(1.0, 1.0),
             DVec2::new(0.0, 1.0),
         ];
-        assert!(inside(&square, DVec2::new(0.5, 0.5)));
-        assert!(!inside(&square, DVec2::new(1.5, 0.5)));
+        assert!(ring_contains(&square, DVec2::new(0.5, 0.5)));
+        assert!(!ring_contains(&square, DVec2::new(1.5, 0.5)));
         let rect = [
             DVec2::new(0.0, -0.02),
             DVec2::new(0.1, -0.02),

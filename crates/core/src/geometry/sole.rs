@@ -16,6 +16,8 @@
 
 mod build;
 mod outline;
+
+pub use outline::{contains as ring_contains, ring_distance};
 mod relief;
 mod shape;
 

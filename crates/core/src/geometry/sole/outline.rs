@@ -176,7 +176,7 @@ pub(super) fn split_at_line(ring: &[DVec2], a: DVec2, b: DVec2) -> Option<[Vec<D
 }
 
 /// True when `p` is inside the closed polygon `ring` (even-odd rule).
-pub(super) fn contains(ring: &[DVec2], p: DVec2) -> bool {
+pub fn contains(ring: &[DVec2], p: DVec2) -> bool {
     let n = ring.len();
     let mut inside = false;
     for i in 0..n {
@@ -199,7 +199,7 @@ pub(super) fn segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
 }
 
 /// Distance from `p` to the closed polyline `ring`.
-pub(super) fn ring_distance(ring: &[DVec2], p: DVec2) -> f64 {
+pub fn ring_distance(ring: &[DVec2], p: DVec2) -> f64 {
     let n = ring.len();
     (0..n)
         .map(|i| segment_distance(p, ring[i], ring[(i + 1) % n]))
