@@ -50,7 +50,7 @@ impl Depression {
         } else if r <= 0.5 {
             self.depth_m
         } else {
-            self.depth_m * (std::f64::consts::PI * (r - 0.5)).cos().powi(2)
+            self.depth_m * libm::cos(std::f64::consts::PI * (r - 0.5)).powi(2)
         }
     }
 }
@@ -307,7 +307,7 @@ fn cylinder_patch(
         for j in 0..=nw {
             let y = ys.0 + (ys.1 - ys.0) * j as f64 / nw as f64;
             let rr = r + offset(p, y);
-            positions.push(DVec3::new(rr * p.sin(), y, rr * p.cos()));
+            positions.push(DVec3::new(rr * libm::sin(p), y, rr * libm::cos(p)));
         }
     }
     let id = |i: usize, j: usize| (i * (nw + 1) + j) as u32;

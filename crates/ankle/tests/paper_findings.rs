@@ -95,7 +95,7 @@ fn central_region_under_the_plafond_depressions_stays_inactive() {
     let core: Vec<usize> = (0..n)
         .filter(|&i| {
             let c = model.bed.centres_m[i];
-            let s = r * c.x.atan2(c.z);
+            let s = r * libm::atan2(c.x, c.z);
             (s + 4e-3).abs() < 1.0e-3 && (c.y.abs() - 4.5e-3).abs() < 0.8e-3
         })
         .collect();
@@ -117,7 +117,7 @@ fn central_region_under_the_plafond_depressions_stays_inactive() {
         .min_by(|&a, &b| {
             let d = |i: usize| {
                 let c = model.bed.centres_m[i];
-                (r * c.x.atan2(c.z) + 4e-3).abs() + c.y.abs()
+                (r * libm::atan2(c.x, c.z) + 4e-3).abs() + c.y.abs()
             };
             d(a).total_cmp(&d(b))
         })

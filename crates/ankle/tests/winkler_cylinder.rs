@@ -46,7 +46,8 @@ fn errors(params: &ParametricAnkle, model_kind: ContactModel) -> (f64, f64) {
     let s = model.simulate(&[load], &config).expect("solves");
     let p = &s.points[0];
     let a = 0.5 * params.talar_arc_m / params.talar_radius_m;
-    let support_m2 = params.talar_width_m * params.talar_radius_m * (a + a.sin() * a.cos());
+    let support_m2 =
+        params.talar_width_m * params.talar_radius_m * (a + libm::sin(a) * libm::cos(a));
     let peak_pa = LOAD_N / support_m2;
     let u_m = peak_pa * GAP_M / Cartilage::default().aggregate_modulus_pa();
     let d = DVec3::from(p.talus_displacement_m);

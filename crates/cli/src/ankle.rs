@@ -34,10 +34,10 @@ pub struct AnkleArgs {
     #[arg(long)]
     pub curve: Option<PathBuf>,
     /// Spring length threshold, mm.
-    #[arg(long, default_value_t = 3.5)]
+    #[arg(long, default_value_t = 3.5, value_parser = crate::finite_f64)]
     pub threshold_mm: f64,
     /// Ligament Young's modulus, MPa.
-    #[arg(long, default_value_t = 255.0)]
+    #[arg(long, default_value_t = 255.0, value_parser = crate::finite_f64)]
     pub ligament_mpa: f64,
     /// Real talus surface (whole bone in its OpenSim body frame, metres; .vtp/.stl/.obj), e.g.
     /// opensim_gait/geometry/r_talus.vtp of the shared data; needs --tibia.

@@ -7,7 +7,9 @@ use std::path::PathBuf;
 use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
 use serde_json::json;
-use stancelab_diagnose::{calibrate, CalibrateOptions, DiagnoseError, Effect};
+use stancelab_diagnose::{
+    calibrate, lm::LmOptions, CalibrateOptions, DiagnoseError, Effect, StiffnessStart,
+};
 use stancelab_pipeline::{ModelConfig, PipelineError, PrepareOptions, PreparedTrial};
 
 use crate::compare::prepare_file;
@@ -55,8 +57,17 @@ pub struct CalibrateArgs {
     pub effects: Vec<String>,
     /// Sole refinement of the fit loop (1 = seed 000's element counts; lower is faster but
     /// biases the fit); default: the trial's sole.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::finite_f64)]
     pub refinement: Option<f64>,
+    /// Where the stiffness starts: `data` (the k at which the simulated contact area of the
+    /// most loaded frame matches the measured one) or `model` (the --model's k); default:
+    /// `model` with --model, else `data`.
+    #[arg(long, value_parser = ["data", "model"])]
+    pub start: Option<String>,
+    /// Most Jacobian evaluations of the optimiser; a fit that needs more is reported with
+    /// "converged": false and exit status 3.
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub max_iterations: u32,
     /// Print JSON (the only output format).
     #[arg(long)]
     pub json: bool,
@@ -109,13 +120,30 @@ pub fn parse_effects(names: &[String]) -> Result<Vec<Effect>> {
     Ok(out)
 }
 
+/// Why the calibration in `result` (from [`run`]) did not converge, when it did not.
+pub fn not_converged(result: &serde_json::Value) -> Option<String> {
+    let calibration = result.get("calibration")?;
+    if calibration.get("converged")?.as_bool()? {
+        return None;
+    }
+    Some(calibration.get("stop")?.as_str()?.to_owned())
+}
+
 /// Runs the subcommand and returns its JSON.
 pub fn run(args: &CalibrateArgs) -> Result<serde_json::Value> {
     let (name, prepared, model) = args.fit.load()?;
     let effects = parse_effects(&args.effects)?;
+    let stiffness_start = match (args.start.as_deref(), &args.fit.model) {
+        (Some("model"), _) | (None, Some(_)) => StiffnessStart::Model,
+        _ => StiffnessStart::Data,
+    };
     let options = CalibrateOptions {
         refinement: args.refinement,
-        ..CalibrateOptions::default()
+        stiffness_start,
+        lm: LmOptions {
+            max_iterations: args.max_iterations as usize,
+            ..LmOptions::default()
+        },
     };
     let started = std::time::Instant::now();
     let calibration = calibrate(&prepared, &model, &effects, &options)

@@ -17,7 +17,7 @@ pub struct DiagnoseArgs {
     pub fit: FitArgs,
     /// Smallest relative drop of the held-out RMSE that names an effect (`--naming
     /// relative-gain`).
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, value_parser = crate::finite_f64)]
     pub min_gain: f64,
     /// Naming rule: `relative-gain` (the held-out RMSE falls by `--min-gain`) or `resampled`
     /// (a sign-flip test over the held-out blocks, a gain large against the residual left over

@@ -34,9 +34,10 @@ pub struct ExportArgs {
     /// Which detected stance to simulate (0-based); default: the first complete one.
     #[arg(long)]
     pub stance: Option<usize>,
-    /// Keep at most this many simulation frames, evenly spread over the stance.
-    #[arg(long, default_value_t = DEFAULT_MAX_FRAMES)]
-    pub max_frames: usize,
+    /// Keep at most this many simulation frames, evenly spread over the stance (2 to
+    /// 100000: the first and last frames are always kept).
+    #[arg(long, default_value_t = DEFAULT_MAX_FRAMES as u32, value_parser = clap::value_parser!(u32).range(2..=100_000))]
+    pub max_frames: u32,
     /// Add the ankle view: seed 002's parametric talus under its default stance (EDEM, 65
     /// points spread over this stance), placed between the sole's malleoli.
     #[arg(long)]
@@ -110,7 +111,7 @@ pub fn run(args: &ExportArgs) -> Result<serde_json::Value> {
         &prepared,
         &simulation,
         &model,
-        args.max_frames,
+        args.max_frames as usize,
     )
     .with_context(|| format!("{file}: building the results document"))?;
     let mut document = document;

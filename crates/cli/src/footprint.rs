@@ -19,10 +19,10 @@ pub struct FootprintArgs {
     /// the foot or across it; seen from above). Empty or NaN cells are masked.
     pub image: PathBuf,
     /// Cell pitch, mm (both axes).
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, default_value_t = 5.0, value_parser = crate::finite_f64)]
     pub pitch_mm: f64,
     /// Loaded-cell threshold as a fraction of the image's peak.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, value_parser = crate::finite_f64)]
     pub threshold: f64,
     /// Also write the fitted sole, placed on the image, as an OBJ mesh (metres).
     #[arg(long)]

@@ -21,7 +21,7 @@ pub struct NpyArgs {
     #[arg(long, value_name = "R,C")]
     pub pitch_mm: Option<String>,
     /// Frame rate of a .npy recording, Hz.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::finite_f64)]
     pub rate_hz: Option<f64>,
     /// Unit of the .npy values: Pa, kPa, MPa, N/cm2, psi.
     #[arg(long)]

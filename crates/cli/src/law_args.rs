@@ -44,46 +44,46 @@ pub struct LawArgs {
     #[arg(long, value_enum, default_value = "dem")]
     pub law: LawName,
     /// Stiffness per unit area k, Pa/m (N/m^3), for --law dem.
-    #[arg(long, default_value_t = 2.0e7)]
+    #[arg(long, default_value_t = 2.0e7, value_parser = crate::finite_f64)]
     pub stiffness: f64,
     /// Dissipation c, s/m, for --law dem and hyperelastic.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = crate::finite_f64)]
     pub dissipation: f64,
     /// Neptune c1 (N/m^c2); Table II prints "60,00,000", read as 6,000,000.
-    #[arg(long, default_value_t = 6.0e6)]
+    #[arg(long, default_value_t = 6.0e6, value_parser = crate::finite_f64)]
     pub c1: f64,
     /// Neptune c2.
-    #[arg(long, default_value_t = 2.2)]
+    #[arg(long, default_value_t = 2.2, value_parser = crate::finite_f64)]
     pub c2: f64,
     /// Neptune c3 (<= 0).
-    #[arg(long, default_value_t = -16000.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = -16000.0, allow_negative_numbers = true, value_parser = crate::finite_f64)]
     pub c3: f64,
     /// Neptune c4.
-    #[arg(long, default_value_t = 0.8)]
+    #[arg(long, default_value_t = 0.8, value_parser = crate::finite_f64)]
     pub c4: f64,
     /// Neptune c5.
-    #[arg(long, default_value_t = 1.5)]
+    #[arg(long, default_value_t = 1.5, value_parser = crate::finite_f64)]
     pub c5: f64,
     /// Tissue coefficients for --law hyperelastic.
     #[arg(long, value_enum, default_value = "cheung2005")]
     pub tissue: TissueName,
     /// Uniform soft-tissue thickness, m, for --law hyperelastic on an imported mesh.
-    #[arg(long, default_value_t = 0.015)]
+    #[arg(long, default_value_t = 0.015, value_parser = crate::finite_f64)]
     pub thickness: f64,
     /// Friction law.
     #[arg(long, value_enum, default_value = "none")]
     pub friction: FrictionName,
     /// Static friction coefficient (stribeck).
-    #[arg(long, default_value_t = 0.8)]
+    #[arg(long, default_value_t = 0.8, value_parser = crate::finite_f64)]
     pub static_friction: f64,
     /// Dynamic friction coefficient (stribeck).
-    #[arg(long, default_value_t = 0.6)]
+    #[arg(long, default_value_t = 0.6, value_parser = crate::finite_f64)]
     pub dynamic_friction: f64,
     /// Viscous friction coefficient, s/m (stribeck).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = crate::finite_f64)]
     pub viscous_friction: f64,
     /// Transition velocity, m/s (stribeck).
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = 0.01, value_parser = crate::finite_f64)]
     pub transition_velocity: f64,
 }
 

@@ -1,7 +1,8 @@
 //! `stancelab`: the native command-line front door to the stancelab solvers.
 //!
 //! Every subcommand prints JSON on standard output (SI units) and, on failure, one readable
-//! error on standard error with exit status 2.
+//! error on standard error with exit status 2. `calibrate` exits with 3 when it prints a fit
+//! that did not converge; a closed standard output ends the run quietly with 141.
 // The CLI is the front door for files: the libraries take and return bytes, and this crate
 // reads and writes them (clippy.toml forbids std::fs everywhere else).
 #![allow(clippy::disallowed_methods, clippy::disallowed_types)]
@@ -27,6 +28,7 @@ mod synth;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use stancelab_core::text::one_line;
 
 /// Foot contact and gait solvers.
 #[derive(Parser, Debug)]
@@ -89,14 +91,62 @@ fn main() -> ExitCode {
         Command::Calibrate(args) => calibrate::run(args),
         Command::Diagnose(args) => diagnose::run(args),
     };
+    let not_converged = match (&cli.command, &result) {
+        (Command::Calibrate(_), Ok(v)) => calibrate::not_converged(v),
+        _ => None,
+    };
     match result.and_then(|v| Ok(serde_json::to_string(&v)?)) {
         Ok(json) => {
-            println!("{json}");
+            if let Err(e) = print_line(&json) {
+                if e.kind() == std::io::ErrorKind::BrokenPipe {
+                    // The reader went away (`| head`): end quietly, as a shell tool killed by
+                    // SIGPIPE would.
+                    return ExitCode::from(EXIT_BROKEN_PIPE);
+                }
+                eprintln!("error: cannot write the result to standard output: {e}");
+                return ExitCode::from(2);
+            }
+            if let Some(why) = not_converged {
+                eprintln!(
+                    "error: the fit did not converge ({why}); the result above is the best reached"
+                );
+                return ExitCode::from(EXIT_NOT_CONVERGED);
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("error: {e:#}");
+            // File names and file contents reach messages: one printable line, always.
+            eprintln!("error: {}", one_line(&format!("{e:#}")));
             ExitCode::from(2)
         }
     }
+}
+
+/// A finite number for a flag (`NaN` and `inf` parse as `f64` but no setting means them).
+fn finite_f64(text: &str) -> Result<f64, String> {
+    let value: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{}` is not a number", one_line(text)))?;
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(format!("{value} is not a finite number"))
+    }
+}
+
+/// Exit status when standard output closes early: 128 + SIGPIPE, what a shell reports for a
+/// tool the signal ended.
+const EXIT_BROKEN_PIPE: u8 = 141;
+
+/// Exit status of `calibrate` when its result is printed but the optimiser did not converge.
+const EXIT_NOT_CONVERGED: u8 = 3;
+
+/// Writes `line` and a newline to standard output and flushes it.
+fn print_line(line: &str) -> std::io::Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    out.write_all(line.as_bytes())?;
+    out.write_all(b"\n")?;
+    out.flush()
 }

@@ -35,13 +35,13 @@ pub struct SoleArgs {
     #[arg(long, value_enum, default_value = "right")]
     pub side: SideArg,
     /// Foot length, m.
-    #[arg(long, default_value_t = 0.27)]
+    #[arg(long, default_value_t = 0.27, value_parser = crate::finite_f64)]
     pub length: f64,
     /// Foot width, m.
-    #[arg(long, default_value_t = 0.10)]
+    #[arg(long, default_value_t = 0.10, value_parser = crate::finite_f64)]
     pub width: f64,
     /// Mesh refinement (1 = seed 000 resolution, 2 = edges half as long).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = crate::finite_f64)]
     pub refinement: f64,
 }
 

@@ -51,7 +51,7 @@ pub struct StanceArgs {
     #[arg(long)]
     pub poses: Option<PathBuf>,
     /// Body mass for the built-in walking stance, kg.
-    #[arg(long, default_value_t = 72.0)]
+    #[arg(long, default_value_t = 72.0, value_parser = crate::finite_f64)]
     pub body_mass: f64,
     /// Also print every element's pressure (Pa) per frame.
     #[arg(long)]

@@ -135,7 +135,7 @@ fn non_unit_quaternion_names_the_line_and_norm() {
 #[test]
 fn bad_law_parameters_say_what_is_allowed() {
     let (code, err) = contact(&good_mesh(), &good_poses(), &["--stiffness=-5"]);
-    assert_error(code, &err, &["stiffness", "> 0"]);
+    assert_error(code, &err, &["stiffness", "1e2 to 1e14 Pa/m"]);
     let (code, err) = contact(
         &good_mesh(),
         &good_poses(),
@@ -154,4 +154,106 @@ fn bad_law_parameters_say_what_is_allowed() {
 fn missing_file() {
     let (code, err) = contact(Path::new("/nonexistent/foot.stl"), &good_poses(), &[]);
     assert_error(code, &err, &["/nonexistent/foot.stl"]);
+}
+
+/// Runs the CLI with `args` and returns (exit code, stdout, stderr).
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_stancelab"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn closed_standard_output_ends_quietly_with_status_141() {
+    use std::io::Read;
+    let example = repo().join("examples/synthetic.stlb");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_stancelab"))
+        .arg("info")
+        .arg(&example)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Read nothing and close the pipe before the result is written (`| head -c 0`).
+    drop(child.stdout.take());
+    let mut stderr = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut stderr)
+        .unwrap();
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(141), "{stderr}");
+    assert!(stderr.is_empty(), "{stderr}");
+}
+
+#[test]
+fn non_finite_number_flags_are_refused() {
+    let example = repo().join("examples/synthetic.stlb");
+    for value in ["NaN", "inf", "-inf"] {
+        let flag = format!("--min-gain={value}");
+        let (code, _, err) = run(&["diagnose", example.to_str().unwrap(), &flag]);
+        assert_eq!(code, 2, "{value}: {err}");
+        assert!(err.contains("not a finite number"), "{value}: {err}");
+    }
+}
+
+#[test]
+fn export_needs_at_least_two_frames() {
+    let example = repo().join("examples/synthetic.stlb");
+    let (code, _, err) = run(&["export", example.to_str().unwrap(), "--max-frames", "0"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("2..=100000") || err.contains("2..100001"),
+        "{err}"
+    );
+}
+
+#[test]
+fn stiffness_beyond_the_physical_range_is_refused() {
+    let example = repo().join("examples/synthetic.stlb");
+    let (code, _, err) = run(&[
+        "compare",
+        example.to_str().unwrap(),
+        "--stiffness",
+        "1e300",
+        "--json",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("1e2 to 1e14 Pa/m"), "{err}");
+}
+
+#[test]
+fn control_characters_in_a_file_reach_the_message_escaped_on_one_line() {
+    // A .npy header carrying an ANSI escape and a line break.
+    let dict = "{'descr': '<f4\u{1b}[31m\nboom', 'fortran_order': False, 'shape': (1, 2, 2), }";
+    let mut header = dict.as_bytes().to_vec();
+    while (10 + header.len() + 1) % 64 != 0 {
+        header.push(b' ');
+    }
+    header.push(b'\n');
+    let mut bytes = b"\x93NUMPY\x01\x00".to_vec();
+    bytes.extend_from_slice(&u16::try_from(header.len()).unwrap().to_le_bytes());
+    bytes.extend_from_slice(&header);
+    bytes.extend_from_slice(&[0u8; 16]);
+    let path = scratch("escape.npy", &bytes);
+    let (code, _, err) = run(&[
+        "info",
+        path.to_str().unwrap(),
+        "--pitch-mm",
+        "5",
+        "--rate-hz",
+        "100",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err:?}");
+    assert!(!err.trim_end().chars().any(char::is_control), "{err:?}");
+    assert!(err.contains("\\u{1b}"), "{err}");
 }

@@ -128,6 +128,63 @@ fn calibrate_prints_the_fit() {
     assert!(v["calibration"]["rmse_held_out_kpa"].as_f64().unwrap() < 2.0);
 }
 
+/// Without `--model`, k starts from the data (the contact area of the most loaded frame) and
+/// the fit converges to the truth; the result says it converged.
+#[test]
+fn calibrate_from_the_data_converges_and_says_so() {
+    let path = trial("data-start");
+    let (code, out, err) = stancelab(&["calibrate", path.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let c = &v["calibration"];
+    assert_eq!(c["converged"], true, "{c}");
+    let k = c["parameters"]["stiffness_pa_per_m"]["value"]
+        .as_f64()
+        .unwrap();
+    assert!((k / 1e7 - 1.0).abs() < 0.1, "k = {k}");
+    assert!(
+        c["parameters"]["stiffness_pa_per_m"]["standard_error"]
+            .as_f64()
+            .unwrap()
+            > 0.0
+    );
+}
+
+/// A fit cut short from a far start is printed with `"converged": false` and the reason, and
+/// the command exits with status 3 and one line on standard error.
+#[test]
+fn calibrate_that_does_not_converge_exits_with_status_3() {
+    let path = trial("far-start");
+    let model = path.with_file_name("far.json");
+    let far = serde_json::json!({
+        "law": { "kind": "linear", "stiffness_pa_per_m": 1e5, "dissipation_s_per_m": 0.0 },
+        "friction": { "kind": "none" }
+    });
+    std::fs::write(&model, far.to_string()).unwrap();
+    let (code, out, err) = stancelab(&[
+        "calibrate",
+        path.to_str().unwrap(),
+        "--model",
+        model.to_str().unwrap(),
+        "--max-iterations",
+        "1",
+        "--json",
+    ]);
+    assert_eq!(code, 3, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["calibration"]["converged"], false);
+    assert!(
+        v["calibration"]["stop"]
+            .as_str()
+            .unwrap()
+            .contains("iteration limit"),
+        "{}",
+        v["calibration"]
+    );
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("did not converge"), "{err}");
+}
+
 /// An unknown effect name is refused with the list of known ones, exit status 2.
 #[test]
 fn unknown_effect_is_an_error() {

@@ -20,6 +20,7 @@ pub const GRAVITY_M_S2: f64 = 9.81;
 
 /// Parameters of the synthetic stance.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct WalkingStance {
     /// Body mass, kg.
     pub body_mass_kg: f64,
@@ -50,7 +51,7 @@ pub struct WalkingStance {
 /// barefoot CoP paths rise from the lateral heel to the hallux; Chiu et al. 2013 give similar
 /// shapes, values chosen here).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(deny_unknown_fields, default)]
 pub struct RollOver {
     /// CoP at initial contact, fraction of foot length: smaller for a steeper heel strike
     /// (the contact lies further back on the rounded heel).
@@ -185,10 +186,10 @@ impl WalkingStance {
     #[must_use]
     pub fn vertical_force_n(&self, s: f64) -> f64 {
         let weight = self.body_mass_kg * GRAVITY_M_S2;
-        let g = |c: f64, w: f64| (-((s - c) / w).powi(2)).exp();
+        let g = |c: f64, w: f64| libm::exp(-((s - c) / w).powi(2));
         let shape = 1.2 * g(0.24, 0.115) + 1.152 * g(0.76, 0.115) + 0.78 * g(0.5, 0.2);
         // Taper to zero at contact and toe-off.
-        let taper = (std::f64::consts::PI * s.clamp(0.0, 1.0)).sin().powf(0.6);
+        let taper = libm::pow(libm::sin(std::f64::consts::PI * s.clamp(0.0, 1.0)), 0.6);
         weight * shape * taper
     }
 

@@ -10,6 +10,7 @@ pub mod laws;
 pub mod pose;
 pub mod raster;
 pub mod solve;
+pub mod text;
 
 pub use error::{CoreError, InputError, MeshError};
 pub use pose::{Hinge, Pose};

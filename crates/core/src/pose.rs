@@ -12,6 +12,7 @@ pub const UNIT_QUATERNION_TOLERANCE: f64 = 1e-3;
 ///
 /// A point `p` of the segment frame is at `orientation * p + position_m` in the lab.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Pose {
     /// Segment origin in the lab, m.
     pub position_m: DVec3,
@@ -97,6 +98,7 @@ impl Pose {
 
 /// A hinge joining the toes to the foot (the MTP joint), in the foot frame.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Hinge {
     /// A point on the axis, m.
     pub point_m: DVec3,

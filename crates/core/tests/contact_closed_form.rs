@@ -69,7 +69,8 @@ fn paraboloid_surface_force(k: f64, radius: f64, d: f64) -> f64 {
     let a2 = 2.0 * radius * d;
     let w = 1.0 + a2 / (radius * radius);
     let prim = |w: f64| {
-        (d + radius / 2.0) * (2.0 / 3.0) * w.powf(1.5) - (radius / 2.0) * (2.0 / 5.0) * w.powf(2.5)
+        (d + radius / 2.0) * (2.0 / 3.0) * libm::pow(w, 1.5)
+            - (radius / 2.0) * (2.0 / 5.0) * libm::pow(w, 2.5)
     };
     std::f64::consts::PI * k * radius * radius * (prim(w) - prim(1.0))
 }
@@ -143,7 +144,7 @@ fn paraboloid_on_winkler_bed_converges_to_closed_form() {
     for w in errors.windows(2) {
         assert!(w[1].0 < w[0].0, "force error did not fall: {errors:?}");
     }
-    let order = (errors[0].0 / errors[3].0).log2() / 3.0;
+    let order = libm::log2(errors[0].0 / errors[3].0) / 3.0;
     assert!(order > 1.5, "observed order {order}, errors {errors:?}");
     assert!(errors[3].0 < 2e-3);
 }

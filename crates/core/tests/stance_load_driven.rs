@@ -86,8 +86,9 @@ fn load_driven_recovers_pose_driven_kinematics() {
         stiffness_pa_per_m: Some(k),
         ..ElementProperties::default()
     };
+    // The per-element stiffness replaces the law's uniform k.
     let law = NormalLaw::Linear(LinearSpringDamper {
-        stiffness_pa_per_m: 1.0,
+        stiffness_pa_per_m: 1e7,
         dissipation_s_per_m: 0.0,
     });
     let model = ContactModel::new(law, Friction::None, &elements, &props).unwrap();

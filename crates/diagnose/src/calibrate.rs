@@ -15,11 +15,24 @@ use crate::lm::{minimise, LmOptions};
 use crate::objective::Objective;
 use crate::params::{parameters_of, unknown, Effect, Param};
 
-/// Settings of a calibration (default: [`LmOptions::default`], the prepared sole).
+/// Where a calibration starts its stiffness.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum StiffnessStart {
+    /// From the data: the best of a scan of `ln k` and [`stiffness_from_contact`].
+    #[default]
+    Data,
+    /// From the start model's own stiffness (e.g. a diagnosis's final model).
+    Model,
+}
+
+/// Settings of a calibration (default: [`LmOptions::default`], the prepared sole, the
+/// stiffness started from the data).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CalibrateOptions {
     /// The optimiser's.
     pub lm: LmOptions,
+    /// Where the stiffness starts.
+    pub stiffness_start: StiffnessStart,
     /// Sole refinement of the fit loop ([`SoleParams::refinement`]; 1 = seed 000's element
     /// counts). `None` keeps the prepared sole.
     pub refinement: Option<f64>,
@@ -59,6 +72,14 @@ pub struct Calibration {
     pub noise_sd_kpa: f64,
     /// Optimiser iterations (Jacobians) over all starts.
     pub iterations: usize,
+    /// Whether the optimiser converged from the start that gave this fit
+    /// ([`crate::lm::LmStop`]); a fit that did not is reported, not hidden.
+    pub converged: bool,
+    /// Why the optimiser stopped there, one line.
+    pub stop: String,
+    /// Why the standard errors are null, when they are.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub standard_error_note: Option<String>,
     /// Contact simulations run.
     pub simulations: usize,
     /// Sum of squared reported residuals per held-out block, kPa^2
@@ -216,6 +237,9 @@ pub fn fit_some(
         cells: objective.cells.len(),
         noise_sd_kpa: objective.noise_pa * 1e-3,
         iterations,
+        converged: fit.converged,
+        stop: fit.stop.describe().to_owned(),
+        standard_error_note: fit.standard_error_note.clone(),
         simulations: forward.simulations() - before,
         held_out_block_sse_kpa2: objective.held_block_sse_kpa2(measured, &maps),
         model,
@@ -228,7 +252,7 @@ pub fn fit_some(
 pub fn starts_for(base: &ModelConfig, effects: &[Effect], max_measured_pa: f64) -> Vec<Vec<f64>> {
     let mut starts = vec![vec![Param::LogStiffness
         .get(base)
-        .unwrap_or(stancelab_pipeline::DEFAULT_STIFFNESS_PA_PER_M.ln())]];
+        .unwrap_or(libm::log(stancelab_pipeline::DEFAULT_STIFFNESS_PA_PER_M))]];
     for e in effects {
         let current: Option<Vec<f64>> = e.parameters().iter().map(|p| p.get(base)).collect();
         let options = match (current, e) {
@@ -250,7 +274,107 @@ pub fn starts_for(base: &ModelConfig, effects: &[Effect], max_measured_pa: f64) 
     starts
 }
 
+/// Bisection steps of [`stiffness_from_contact`]: the box of `ln k` (9.2 wide) to 0.001.
+const CONTACT_BISECTIONS: usize = 14;
+
+/// `ln k` at which the simulated mean contact pressure of the most loaded fitted frame (its
+/// load over the area of cells read above the sensor threshold) equals the measured one: a
+/// start taken from the data rather than a constant. Under a given load a stiffer sole sinks
+/// less and touches a smaller area, so the loaded area falls as `k` rises and bisection on
+/// `ln k` over its box finds it; a measured area outside what the box can produce gives the
+/// nearer bound. (The peak pressure is not monotonic in `k`: a very soft sole sinks onto its
+/// heel and concentrates the load there.) One frame per step, [`CONTACT_BISECTIONS`] steps.
+///
+/// # Errors
+/// The pipeline's, for a model it cannot simulate; [`DiagnoseError::Data`] without fitted
+/// frames.
+pub fn stiffness_from_contact(
+    forward: &Forward<'_>,
+    objective: &Objective,
+    base: &ModelConfig,
+) -> Result<f64, DiagnoseError> {
+    let measured = forward.prepared().measured();
+    let cells = measured.rows * measured.cols;
+    let frame_of = |f: usize| measured.frames_pa.get(f * cells..(f + 1) * cells);
+    let load = |f: usize| frame_of(f).map_or(0.0, |v| v.iter().sum::<f64>());
+    let Some(frame) = objective
+        .fit_frames
+        .iter()
+        .copied()
+        .max_by(|a, b| load(*a).total_cmp(&load(*b)))
+    else {
+        return Err(DiagnoseError::Data {
+            reason: "no fitted frame to take a start stiffness from".into(),
+        });
+    };
+    let threshold_pa = objective.threshold_pa;
+    let loaded = |v: &[f64]| {
+        v.iter()
+            .filter(|p| **p >= threshold_pa && **p > 0.0)
+            .count()
+    };
+    let target = frame_of(frame).map_or(0, loaded);
+    let u = unknown(Param::LogStiffness);
+    let (mut lo, mut hi) = (u.lower, u.upper);
+    for _ in 0..CONTACT_BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        let maps = forward.maps(&model_at(base, &[Param::LogStiffness], &[mid]), &[frame])?;
+        let simulated = maps.frame(frame).map_or(0, loaded);
+        if simulated > target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(0.5 * (lo + hi))
+}
+
+/// Points of the scan of `ln k` that [`calibrate`] starts from: a decade either side of the
+/// contact-area estimate (within the box), a factor 1.47 apart.
+const SCAN_POINTS: usize = 13;
+
+/// Half-width of that scan in `ln k` (a decade).
+const SCAN_HALF_WIDTH_LN_K: f64 = std::f64::consts::LN_10;
+
+/// Scan points [`calibrate`] fits from: the best ones.
+const SCAN_STARTS: usize = 2;
+
+/// The `count` start values of `ln k` among `candidates` with the smallest sums of squared
+/// residuals on the fitted frames, all else as in `base`, best first: one simulation each.
+/// The stiffness objective has local minima (on the example trial at 9.2e6 and 9.9e6 Pa/m),
+/// so a single start, however well chosen, can end in the worse one.
+fn best_starts(
+    forward: &Forward<'_>,
+    objective: &Objective,
+    base: &ModelConfig,
+    candidates: &[f64],
+    count: usize,
+) -> Result<Vec<f64>, DiagnoseError> {
+    let measured = forward.prepared().measured();
+    let mut scored = Vec::with_capacity(candidates.len());
+    let mut r = Vec::new();
+    for &ln_k in candidates {
+        let maps = forward.maps(
+            &model_at(base, &[Param::LogStiffness], &[ln_k]),
+            &objective.fit_frames,
+        )?;
+        r.clear();
+        objective.residuals_kpa(measured, &maps, &objective.fit_frames, &mut r);
+        let sse: f64 = r.iter().map(|v| v * v).sum();
+        scored.push((sse, ln_k));
+    }
+    scored.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Ok(scored.into_iter().take(count).map(|(_, k)| k).collect())
+}
+
 /// Calibrates `model`'s stiffness and the parameters of `effects` to a prepared trial.
+///
+/// The stiffness starts where `options.stiffness_start` says: from the data, the best of a
+/// scan of `ln k` ([`SCAN_POINTS`] points a decade either side of the contact-area estimate
+/// [`stiffness_from_contact`], and that estimate), fitted from its [`SCAN_STARTS`] best points
+/// and the better fit kept; or from `model`'s own. The sensor noise is
+/// estimated at the contact-area estimate either way, so a far start cannot distort it.
+/// [`Calibration::converged`] says whether the fit converged.
 ///
 /// # Errors
 /// [`DiagnoseError::Data`] for a stance too short to split; the pipeline's errors.
@@ -263,7 +387,31 @@ pub fn calibrate(
     let prepared = fit_sole(prepared, options)?;
     let prepared = prepared.as_ref();
     let forward = Forward::new(prepared);
-    let objective = Objective::new(prepared)?.with_estimated_noise(&forward, model)?;
-    let starts = starts_for(model, effects, objective.max_measured_pa);
+    let objective = Objective::new(prepared)?;
+    let from_data = stiffness_from_contact(&forward, &objective, model)?;
+    let data_model = model_at(model, &[Param::LogStiffness], &[from_data]);
+    let objective = objective.with_estimated_noise(&forward, &data_model)?;
+    let start_k = match options.stiffness_start {
+        StiffnessStart::Data => {
+            let u = unknown(Param::LogStiffness);
+            let lo = (from_data - SCAN_HALF_WIDTH_LN_K).max(u.lower);
+            let hi = (from_data + SCAN_HALF_WIDTH_LN_K).min(u.upper);
+            let mut candidates: Vec<f64> = (0..SCAN_POINTS)
+                .map(|i| lo + (hi - lo) * i as f64 / (SCAN_POINTS - 1) as f64)
+                .collect();
+            candidates.push(from_data);
+            best_starts(&forward, &objective, model, &candidates, SCAN_STARTS)?
+        }
+        StiffnessStart::Model => vec![Param::LogStiffness
+            .get(model)
+            .unwrap_or(libm::log(stancelab_pipeline::DEFAULT_STIFFNESS_PA_PER_M))],
+    };
+    let starts: Vec<Vec<f64>> = start_k
+        .iter()
+        .flat_map(|ln_k| {
+            let m = model_at(model, &[Param::LogStiffness], &[*ln_k]);
+            starts_for(&m, effects, objective.max_measured_pa)
+        })
+        .collect();
     fit(&forward, &objective, model, effects, &starts, &options.lm)
 }

@@ -98,7 +98,7 @@ impl SplitMix {
     fn normal(&mut self) -> f64 {
         let u1 = ((self.next() >> 11) as f64 + 0.5) / (1u64 << 53) as f64;
         let u2 = (self.next() >> 11) as f64 / (1u64 << 53) as f64;
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+        (-2.0 * libm::log(u1)).sqrt() * libm::cos(std::f64::consts::TAU * u2)
     }
 
     fn next(&mut self) -> u64 {

@@ -278,7 +278,7 @@ fn bic(c: &Calibration, residuals: usize) -> f64 {
     let n = residuals.max(1) as f64;
     let rss = c.rmse_fit_kpa.powi(2) * n;
     let p = c.parameters.len() as f64;
-    n * (rss / n).max(1e-300).ln() + p * n.ln()
+    n * libm::log((rss / n).max(1e-300)) + p * libm::log(n)
 }
 
 fn evidence(
@@ -479,7 +479,7 @@ fn best_model(model: &ModelConfig, candidate: &Candidate) -> ModelConfig {
         if let Some(e) = candidate.parameters.get(&key) {
             let x = match p {
                 crate::params::Param::LogStiffness | crate::params::Param::LogCeiling => {
-                    e.value.ln()
+                    libm::log(e.value)
                 }
                 _ => e.value,
             };

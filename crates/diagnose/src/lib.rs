@@ -27,7 +27,7 @@ pub mod shape;
 pub mod signatures;
 
 pub use cache::Forward;
-pub use calibrate::{calibrate, CalibrateOptions, Calibration, Estimate};
+pub use calibrate::{calibrate, CalibrateOptions, Calibration, Estimate, StiffnessStart};
 pub use diagnose::{
     diagnose, diagnose_with_progress, Candidate, DiagnoseOptions, Diagnosis, Evidence, NamingRule,
     Progress, Refit, SoleShape, Step, Unexplained,

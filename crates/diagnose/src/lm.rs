@@ -11,6 +11,8 @@
 //! `s^2 = S / (n - p)` (Gauss-Newton; it assumes independent residuals, so with correlated
 //! residuals, as neighbouring pressure cells are, it is a lower bound).
 
+use serde::Serialize;
+
 use crate::error::DiagnoseError;
 
 /// Settings of [`minimise`].
@@ -54,12 +56,19 @@ pub struct LmFit {
     pub sum_squares: f64,
     /// Number of residuals.
     pub residuals: usize,
-    /// Standard errors `sqrt(diag(s^2 (J^T J)^-1))` (NaN where `J^T J` is singular).
+    /// Standard errors `sqrt(diag(s^2 (J^T J)^-1))`; NaN for all when `J^T J` is singular or
+    /// its scaled condition number exceeds [`MAX_CONDITION`], or without spare residuals.
     pub standard_error: Vec<f64>,
+    /// Why the standard errors are NaN, when they are.
+    pub standard_error_note: Option<String>,
     /// Jacobian evaluations made.
     pub iterations: usize,
     /// Residual evaluations made.
     pub evaluations: usize,
+    /// Whether the stop is a convergence ([`LmStop`]).
+    pub converged: bool,
+    /// Why the optimiser stopped.
+    pub stop: LmStop,
 }
 
 /// Solves the symmetric positive definite `a x = b` (`a` row-major `n x n`) by Cholesky; `None`
@@ -139,19 +148,6 @@ where
     }
 }
 
-/// Whether residuals are evaluated in parallel (then the Jacobian at a trial point is computed
-/// together with the trial, and thrown away if the step is rejected).
-fn parallel() -> bool {
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        rayon::current_num_threads() > 1
-    }
-    #[cfg(target_arch = "wasm32")]
-    {
-        false
-    }
-}
-
 /// The forward-difference points about `x` (taken backwards at an upper bound) and their steps.
 fn difference_points(unknowns: &[Unknown], x: &[f64]) -> (Vec<Vec<f64>>, Vec<f64>) {
     unknowns
@@ -185,43 +181,21 @@ fn columns(r: &[f64], rh: &[Vec<f64>], steps: &[f64]) -> Result<Vec<Vec<f64>>, D
         .collect()
 }
 
-/// Jacobian columns (one per unknown, one entry per residual).
-type Columns = Vec<Vec<f64>>;
-
-/// Residuals at `x` and, when `with_jacobian`, the forward-difference Jacobian there, evaluated
-/// together ([`evaluate_all`]); `evaluations` counts them.
-fn evaluate_at<F>(
-    f: &F,
-    unknowns: &[Unknown],
-    x: &[f64],
-    with_jacobian: bool,
-    evaluations: &mut usize,
-) -> Result<(Vec<f64>, Option<Columns>), DiagnoseError>
+/// The residuals of `f` at `x`, counting the evaluation.
+fn residuals_at<F>(f: &F, x: &[f64], evaluations: &mut usize) -> Result<Vec<f64>, DiagnoseError>
 where
     F: Fn(&[f64], &mut Vec<f64>) -> Result<(), DiagnoseError> + Sync,
 {
-    let (mut points, steps) = difference_points(unknowns, x);
-    if !with_jacobian {
-        points.clear();
-    }
-    points.insert(0, x.to_vec());
-    let mut all = evaluate_all(f, &points)?;
-    *evaluations += all.len();
-    let r = all.remove(0);
-    let jacobian = if with_jacobian {
-        Some(columns(&r, &all, &steps)?)
-    } else {
-        None
-    };
-    Ok((r, jacobian))
+    let mut r = Vec::new();
+    f(x, &mut r)?;
+    *evaluations += 1;
+    Ok(r)
 }
 
 /// Steps smaller than this fraction of every unknown's difference step are below what the
 /// forward-difference Jacobian resolves: the fit has converged.
 const STEP_RESOLUTION: f64 = 0.1;
 
-/// Minimises the sum of squares of `f`'s residuals from `x0` within `unknowns`' boxes.
-///
 /// The forward-difference Jacobian columns at `x` (residuals `r` there), counting the
 /// evaluations.
 fn jacobian_at<F>(
@@ -259,17 +233,93 @@ fn resolved(xt: &[f64], x: &[f64], unknowns: &[Unknown]) -> bool {
         .any(|((a, b), u)| (a - b).abs() > STEP_RESOLUTION * u.step)
 }
 
+/// Eigenvalues of the symmetric `p x p` row-major `a` by cyclic Jacobi rotations (a dozen
+/// sweeps reach machine precision for the few dozen unknowns fitted here).
+fn symmetric_eigenvalues(a: &[f64], p: usize) -> Vec<f64> {
+    let mut m = a.to_vec();
+    for _ in 0..50 {
+        let off: f64 = (0..p)
+            .flat_map(|i| (0..p).filter(move |&j| j != i).map(move |j| (i, j)))
+            .map(|(i, j)| m[i * p + j] * m[i * p + j])
+            .sum();
+        let diag: f64 = (0..p).map(|i| m[i * p + i] * m[i * p + i]).sum();
+        if off <= 1e-30 * diag.max(f64::MIN_POSITIVE) {
+            break;
+        }
+        for i in 0..p {
+            for j in i + 1..p {
+                let aij = m[i * p + j];
+                if aij == 0.0 {
+                    continue;
+                }
+                let theta = (m[j * p + j] - m[i * p + i]) / (2.0 * aij);
+                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+                let t = if theta == 0.0 { 1.0 } else { t };
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let s = t * c;
+                for k in 0..p {
+                    let (mki, mkj) = (m[k * p + i], m[k * p + j]);
+                    m[k * p + i] = c * mki - s * mkj;
+                    m[k * p + j] = s * mki + c * mkj;
+                }
+                for k in 0..p {
+                    let (mik, mjk) = (m[i * p + k], m[j * p + k]);
+                    m[i * p + k] = c * mik - s * mjk;
+                    m[j * p + k] = s * mik + c * mjk;
+                }
+            }
+        }
+    }
+    (0..p).map(|i| m[i * p + i]).collect()
+}
+
+/// The condition number of `jtj` scaled to unit diagonal (infinite with a zero column).
+fn scaled_condition(jtj: &[f64], p: usize) -> f64 {
+    let d: Vec<f64> = (0..p).map(|i| jtj[i * p + i]).collect();
+    if d.iter().any(|v| v.is_nan() || *v <= 0.0 || v.is_infinite()) {
+        return f64::INFINITY;
+    }
+    let scaled: Vec<f64> = (0..p * p)
+        .map(|k| jtj[k] / (d[k / p] * d[k % p]).sqrt())
+        .collect();
+    let eig = symmetric_eigenvalues(&scaled, p);
+    let max = eig.iter().copied().fold(0.0, f64::max);
+    let min = eig.iter().copied().fold(f64::INFINITY, f64::min);
+    if min > 0.0 {
+        max / min
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// Standard errors of the `p` unknowns, `sqrt(s^2 (J^T J)^-1_ii)` with `s^2 = S / (n - p)`
-/// at the optimum (`cost` = S over the `r.len()` residuals); NaN without spare residuals or
-/// for a singular `J^T J`.
-fn standard_errors(jacobian: &[Vec<f64>], r: &[f64], cost: f64, p: usize) -> Vec<f64> {
+/// at the optimum (`cost` = S over the `r.len()` residuals); all NaN, with the reason,
+/// without spare residuals or when the scaled `J^T J` is singular or worse conditioned than
+/// [`MAX_CONDITION`] (some parameters are then not separately determined by the data).
+fn standard_errors(
+    jacobian: &[Vec<f64>],
+    r: &[f64],
+    cost: f64,
+    p: usize,
+) -> (Vec<f64>, Option<String>) {
     let n = r.len();
-    if !(p > 0 && n > p) {
-        return vec![f64::NAN; p];
+    if p == 0 {
+        return (Vec::new(), None);
+    }
+    if n <= p {
+        let why = format!("{n} residuals for {p} unknowns leave no degrees of freedom");
+        return (vec![f64::NAN; p], Some(why));
     }
     let (jtj, _) = normal_equations(jacobian, r);
+    let condition = scaled_condition(&jtj, p);
+    if condition.is_nan() || condition > MAX_CONDITION {
+        let why = format!(
+            "J^T J is too ill-conditioned for standard errors (scaled condition number {condition:.3e} > {MAX_CONDITION:.0e}): some parameters are not separately determined by the data"
+        );
+        return (vec![f64::NAN; p], Some(why));
+    }
     let s2 = cost / (n - p) as f64;
-    (0..p)
+    let se = (0..p)
         .map(|i| {
             let mut e = vec![0.0; p];
             e[i] = 1.0;
@@ -277,13 +327,77 @@ fn standard_errors(jacobian: &[Vec<f64>], r: &[f64], cost: f64, p: usize) -> Vec
                 .and_then(|col| col.get(i).copied())
                 .map_or(f64::NAN, |v| (s2 * v).sqrt())
         })
-        .collect()
+        .collect();
+    (se, None)
 }
 
-/// `f(x, out)` fills `out` with the residuals at `x` (always the same count). Stops after
-/// `options.max_iterations` Jacobians, when a kept step lowers `S` by less than
-/// `options.relative_tolerance`, or when the proposed step is below a tenth of every
-/// difference step (the Jacobian cannot see finer).
+/// Why [`minimise`] stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LmStop {
+    /// The last kept step lowered `S` by less than the relative tolerance and the
+    /// Gauss-Newton model at the new point predicts less than that again (converged).
+    SmallGain,
+    /// The proposed step moves no unknown by more than a tenth of its difference step: the
+    /// Jacobian cannot see finer (converged).
+    StepBelowResolution,
+    /// No damping up to `lambda = 1e8` gives a step that lowers `S` (converged when the
+    /// Gauss-Newton model predicts no gain either).
+    NoDescent,
+    /// `max_iterations` Jacobians were used with `S` still falling (not converged).
+    IterationLimit,
+    /// Nothing to fit (converged).
+    NoUnknowns,
+}
+
+impl LmStop {
+    /// One line for a report.
+    #[must_use]
+    pub fn describe(self) -> &'static str {
+        match self {
+            Self::SmallGain => "the sum of squares stopped falling (relative tolerance reached)",
+            Self::StepBelowResolution => "the step fell below the difference steps",
+            Self::NoDescent => "no damped step lowers the sum of squares",
+            Self::IterationLimit => "the iteration limit was reached while the fit still improved",
+            Self::NoUnknowns => "no unknowns to fit",
+        }
+    }
+}
+
+/// The largest condition number of the scaled normal matrix
+/// `D^-1/2 J^T J D^-1/2` (`D` its diagonal) at which standard errors are reported.
+pub const MAX_CONDITION: f64 = 1e10;
+
+/// Relative fall of `S` that the Gauss-Newton model predicts for its undamped step from `x`,
+/// projected onto the box: `-(2 g.d + d^T J^T J d) / S` with `g = J^T r`.
+fn predicted_gain(jtj: &[f64], jtr: &[f64], x: &[f64], unknowns: &[Unknown], cost: f64) -> f64 {
+    let p = jtr.len();
+    let minus_g: Vec<f64> = jtr.iter().map(|v| -v).collect();
+    let Some(delta) = cholesky_solve(&damped(jtj, p, 1e-9), &minus_g) else {
+        return f64::INFINITY;
+    };
+    let d: Vec<f64> = x
+        .iter()
+        .zip(&delta)
+        .zip(unknowns)
+        .map(|((a, dl), u)| (a + dl).clamp(u.lower, u.upper) - a)
+        .collect();
+    let linear: f64 = jtr.iter().zip(&d).map(|(g, v)| g * v).sum();
+    let quadratic: f64 = (0..p)
+        .map(|a| d[a] * (0..p).map(|b| jtj[a * p + b] * d[b]).sum::<f64>())
+        .sum();
+    (-(2.0 * linear + quadratic) / cost.max(f64::MIN_POSITIVE)).max(0.0)
+}
+
+/// Minimises the sum of squares of `f`'s residuals from `x0` within `unknowns`' boxes.
+///
+/// `f(x, out)` fills `out` with the residuals at `x` (always the same count). Stops (see
+/// [`LmStop`]) when a kept step lowers `S` by less than `options.relative_tolerance` and the
+/// Gauss-Newton model at the new point predicts less than that too (a small gain alone can be
+/// a slow crawl far from the optimum), when the proposed step is below a tenth of every
+/// difference step, when no damping lowers `S`, or after `options.max_iterations` Jacobians;
+/// [`LmFit::converged`] says which of these is convergence. Every evaluation order is fixed,
+/// so the path is the same on every target and thread count.
 ///
 /// # Errors
 /// [`DiagnoseError::Fit`] when `x0` does not match `unknowns` or the residual count changes;
@@ -308,37 +422,37 @@ where
             *v = v.clamp(u.lower, u.upper);
         }
     };
-    let speculate = parallel();
     let mut x = x0.to_vec();
     clamp(&mut x);
     let mut evaluations = 0;
     let mut iterations = 0;
-    // The residuals at x, and the Jacobian there when known.
-    let with_jacobian = speculate && p > 0 && options.max_iterations > 0;
-    let (mut r, mut jac) = evaluate_at(&f, unknowns, &x, with_jacobian, &mut evaluations)?;
-    if with_jacobian {
-        iterations += 1;
-    }
+    let mut r = residuals_at(&f, &x, &mut evaluations)?;
     let n = r.len();
     let mut cost = sum_squares(&r);
     let mut lambda = options.initial_lambda;
-    // With no unknowns there is nothing to step.
-    while p > 0 && lambda <= 1e8 {
-        let jacobian = match jac.take() {
-            Some(j) => j,
-            None => {
-                if iterations >= options.max_iterations {
-                    break;
-                }
-                iterations += 1;
-                jacobian_at(&f, unknowns, &x, &r, &mut evaluations)?
-            }
-        };
+    // The relative fall of S at the last kept step.
+    let mut last_gain = f64::INFINITY;
+    // The Jacobian at x when known, and the predicted gain there.
+    let mut jac = None;
+    let mut predicted = f64::INFINITY;
+    let stop = loop {
+        if p == 0 {
+            break LmStop::NoUnknowns;
+        }
+        if iterations >= options.max_iterations {
+            break LmStop::IterationLimit;
+        }
+        iterations += 1;
+        let jacobian = jacobian_at(&f, unknowns, &x, &r, &mut evaluations)?;
         let (jtj, jtr) = normal_equations(&jacobian, &r);
+        predicted = predicted_gain(&jtj, &jtr, &x, unknowns, cost);
+        if last_gain < options.relative_tolerance && predicted < options.relative_tolerance {
+            jac = Some(jacobian);
+            break LmStop::SmallGain;
+        }
         let minus_g: Vec<f64> = jtr.iter().map(|v| -v).collect();
         // Damping loop at this Jacobian: until a step lowers S.
-        let mut kept = None;
-        let mut stop = false;
+        let mut outcome = None;
         while lambda <= 1e8 {
             let Some(delta) = cholesky_solve(&damped(&jtj, p, lambda), &minus_g) else {
                 lambda *= 4.0;
@@ -347,12 +461,10 @@ where
             let mut xt: Vec<f64> = x.iter().zip(&delta).map(|(a, d)| a + d).collect();
             clamp(&mut xt);
             if !resolved(&xt, &x, unknowns) {
-                stop = true;
+                outcome = Some(Err(LmStop::StepBelowResolution));
                 break;
             }
-            // The trial point, and (in parallel) the Jacobian there in case it is kept.
-            let more = speculate && iterations < options.max_iterations;
-            let (trial_r, trial_jac) = evaluate_at(&f, unknowns, &xt, more, &mut evaluations)?;
+            let trial_r = residuals_at(&f, &xt, &mut evaluations)?;
             if trial_r.len() != n {
                 return Err(DiagnoseError::Fit {
                     reason: format!("residual count changed from {n} to {}", trial_r.len()),
@@ -360,51 +472,52 @@ where
             }
             let trial_cost = sum_squares(&trial_r);
             if trial_cost < cost {
-                let gain = (cost - trial_cost) / cost.max(f64::MIN_POSITIVE);
-                if trial_jac.is_some() {
-                    iterations += 1;
-                }
-                let next_jac = trial_jac;
-                kept = Some((xt, trial_r, trial_cost, next_jac));
+                last_gain = (cost - trial_cost) / cost.max(f64::MIN_POSITIVE);
                 lambda = (lambda / 3.0).max(1e-9);
-                stop = gain < options.relative_tolerance;
+                outcome = Some(Ok((xt, trial_r, trial_cost)));
                 break;
             }
             lambda *= 4.0;
         }
-        match kept {
-            Some((xt, trial_r, trial_cost, next_jac)) => {
+        match outcome {
+            Some(Ok((xt, trial_r, trial_cost))) => {
                 x = xt;
                 r = trial_r;
                 cost = trial_cost;
-                jac = next_jac;
-                if stop {
-                    break;
-                }
+            }
+            Some(Err(why)) => {
+                // x has not moved: this Jacobian is the one at the optimum.
+                jac = Some(jacobian);
+                break why;
             }
             None => {
-                // Converged (step below resolution) or no step lowers S: keep this Jacobian
-                // for the uncertainty.
                 jac = Some(jacobian);
-                let _ = stop;
-                break;
+                break LmStop::NoDescent;
             }
         }
-    }
+    };
+    let converged = match stop {
+        LmStop::SmallGain | LmStop::StepBelowResolution | LmStop::NoUnknowns => true,
+        LmStop::NoDescent => predicted < options.relative_tolerance,
+        LmStop::IterationLimit => false,
+    };
     // Uncertainty from the Jacobian at the optimum (computed if the last step moved x).
     let jacobian = match jac {
         Some(j) => j,
         None if p > 0 => jacobian_at(&f, unknowns, &x, &r, &mut evaluations)?,
         None => Vec::new(),
     };
-    let standard_error = standard_errors(&jacobian, &r, cost, p);
+    let (standard_error, standard_error_note) = standard_errors(&jacobian, &r, cost, p);
     Ok(LmFit {
         x,
         sum_squares: cost,
         residuals: n,
         standard_error,
+        standard_error_note,
         iterations,
         evaluations,
+        converged,
+        stop,
     })
 }
 
@@ -419,11 +532,15 @@ mod tests {
     fn recovers_exponential_decay() {
         let t: Vec<f64> = (0..40).map(|i| i as f64 * 0.1).collect();
         let (a, b) = (2.5, 0.7);
-        let y: Vec<f64> = t.iter().map(|t| a * (-b * t).exp()).collect();
+        let y: Vec<f64> = t.iter().map(|t| a * libm::exp(-b * t)).collect();
         let fit = minimise(
             |x, out| {
                 out.clear();
-                out.extend(t.iter().zip(&y).map(|(t, y)| x[0] * (-x[1] * t).exp() - y));
+                out.extend(
+                    t.iter()
+                        .zip(&y)
+                        .map(|(t, y)| x[0] * libm::exp(-x[1] * t) - y),
+                );
                 Ok(())
             },
             &[1.0, 0.1],
@@ -451,6 +568,109 @@ mod tests {
             "{:?}",
             fit.x
         );
+        assert!(fit.converged, "{:?}", fit.stop);
+    }
+
+    fn rosenbrock(x: &[f64], out: &mut Vec<f64>) -> Result<(), DiagnoseError> {
+        out.clear();
+        out.extend([10.0 * (x[1] - x[0] * x[0]), 1.0 - x[0]]);
+        Ok(())
+    }
+
+    fn free(step: f64) -> Unknown {
+        Unknown {
+            lower: -10.0,
+            upper: 10.0,
+            step,
+        }
+    }
+
+    /// Rosenbrock's valley from (-1.2, 1): cut short after two Jacobians the fit is still far
+    /// from (1, 1) and says so; given room it reaches (1, 1) and says it converged.
+    #[test]
+    fn a_fit_cut_short_is_not_called_converged() {
+        let unknowns = [free(1e-7), free(1e-7)];
+        let short = LmOptions {
+            max_iterations: 2,
+            ..LmOptions::default()
+        };
+        let fit = minimise(rosenbrock, &[-1.2, 1.0], &unknowns, &short).unwrap();
+        assert!(!fit.converged);
+        assert_eq!(fit.stop, LmStop::IterationLimit);
+        assert!((fit.x[0] - 1.0).abs() > 0.1, "{:?}", fit.x);
+        let long = LmOptions {
+            max_iterations: 200,
+            relative_tolerance: 1e-10,
+            ..LmOptions::default()
+        };
+        let fit = minimise(rosenbrock, &[-1.2, 1.0], &unknowns, &long).unwrap();
+        assert!(fit.converged, "{:?} at {:?}", fit.stop, fit.x);
+        assert!(
+            (fit.x[0] - 1.0).abs() < 1e-4 && (fit.x[1] - 1.0).abs() < 1e-4,
+            "{:?}",
+            fit.x
+        );
+    }
+
+    /// A tiny relative gain alone does not stop the fit while the Gauss-Newton model still
+    /// predicts a large one: a tolerance of 0.5 (any step gaining less than half stops the
+    /// old rule at once) still walks Rosenbrock's valley to (1, 1).
+    #[test]
+    fn a_slow_step_with_more_predicted_keeps_going() {
+        let unknowns = [free(1e-7), free(1e-7)];
+        let options = LmOptions {
+            max_iterations: 200,
+            relative_tolerance: 0.5,
+            ..LmOptions::default()
+        };
+        let fit = minimise(rosenbrock, &[-1.2, 1.0], &unknowns, &options).unwrap();
+        assert!(
+            fit.sum_squares < 1e-6,
+            "S = {} at {:?}",
+            fit.sum_squares,
+            fit.x
+        );
+    }
+
+    /// Two parameters that enter only as their sum cannot be told apart: no standard errors,
+    /// and a note that says why.
+    #[test]
+    fn standard_errors_are_withheld_for_parameters_the_data_cannot_separate() {
+        let t: Vec<f64> = (0..20).map(f64::from).collect();
+        let fit = minimise(
+            |x, out| {
+                out.clear();
+                out.extend(
+                    t.iter()
+                        .map(|t| (x[0] + x[1]) * t - 3.0 * t + 0.01 * (t % 3.0 - 1.0)),
+                );
+                Ok(())
+            },
+            &[0.5, 0.5],
+            &[free(1e-6), free(1e-6)],
+            &LmOptions::default(),
+        )
+        .unwrap();
+        assert!((fit.x[0] + fit.x[1] - 3.0).abs() < 1e-3, "{:?}", fit.x);
+        assert!(fit.standard_error.iter().all(|v| v.is_nan()));
+        let note = fit.standard_error_note.unwrap_or_default();
+        assert!(note.contains("ill-conditioned"), "{note}");
+    }
+
+    /// The scaled condition number: 1 for orthogonal columns, the eigenvalue ratio otherwise.
+    #[test]
+    fn scaled_condition_of_known_matrices() {
+        assert!((scaled_condition(&[4.0, 0.0, 0.0, 9.0], 2) - 1.0).abs() < 1e-12);
+        // Unit diagonal, off-diagonal 0.5: eigenvalues 1.5 and 0.5.
+        assert!((scaled_condition(&[1.0, 0.5, 0.5, 1.0], 2) - 3.0).abs() < 1e-12);
+        assert!(scaled_condition(&[1.0, 1.0, 1.0, 1.0], 2) > MAX_CONDITION);
+        let eig = symmetric_eigenvalues(&[2.0, 1.0, 0.0, 1.0, 2.0, 1.0, 0.0, 1.0, 2.0], 3);
+        let mut eig = eig;
+        eig.sort_by(f64::total_cmp);
+        let s2 = std::f64::consts::SQRT_2;
+        for (got, want) in eig.iter().zip([2.0 - s2, 2.0, 2.0 + s2]) {
+            assert!((got - want).abs() < 1e-12, "{got} vs {want}");
+        }
     }
 
     /// A bound that excludes the unconstrained optimum holds the parameter at the bound.

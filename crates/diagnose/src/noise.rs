@@ -198,7 +198,7 @@ pub fn expected_square_pa2(p: f64, sigma: f64, theta: f64) -> f64 {
     }
     let a = (theta - p) / sigma;
     let q = 0.5 * libm::erfc(a / std::f64::consts::SQRT_2);
-    let phi = (-0.5 * a * a).exp() / (2.0 * std::f64::consts::PI).sqrt();
+    let phi = libm::exp(-0.5 * a * a) / (2.0 * std::f64::consts::PI).sqrt();
     let noise = sigma * sigma * (a * phi + q);
     if p >= theta {
         noise + p * p * (1.0 - q)
@@ -278,11 +278,12 @@ mod tests {
         let mut values = vec![0.0; frames * n];
         for f in 0..frames {
             let t = f as f64 / frames as f64;
-            let (r0, c0) = (5.0 + 20.0 * t, 6.0 + 1.5 * (3.0 * t).sin());
-            let peak = 150e3 * (std::f64::consts::PI * t).sin().max(0.1);
+            let (r0, c0) = (5.0 + 20.0 * t, 6.0 + 1.5 * libm::sin(3.0 * t));
+            let peak = 150e3 * libm::sin(std::f64::consts::PI * t).max(0.1);
             for r in 0..rows {
                 for c in 0..cols {
-                    let q = ((r as f64 - r0).powi(2) / 30.0 + (c as f64 - c0).powi(2) / 8.0).exp();
+                    let q =
+                        libm::exp((r as f64 - r0).powi(2) / 30.0 + (c as f64 - c0).powi(2) / 8.0);
                     let v = peak / q + sd * rng.normal();
                     values[f * n + r * cols + c] = if v < theta { 0.0 } else { v };
                 }

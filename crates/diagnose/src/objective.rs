@@ -193,7 +193,7 @@ impl Objective {
         let a = (theta - p_pa) / sigma;
         // 1 - Phi(a) and phi(a).
         let survival = 0.5 * libm::erfc(a / std::f64::consts::SQRT_2);
-        let density = (-0.5 * a * a).exp() / (2.0 * std::f64::consts::PI).sqrt();
+        let density = libm::exp(-0.5 * a * a) / (2.0 * std::f64::consts::PI).sqrt();
         p_pa * survival + sigma * density
     }
 
@@ -389,7 +389,7 @@ mod tests {
         let noisy = objective(5e3, 2e3);
         assert!((noisy.expected_reading_pa(100e3) - 100e3).abs() < 1e-6);
         // Noise readings over the threshold where nothing is loaded: s phi(theta / s).
-        let phi = (-0.5f64 * 2.5 * 2.5).exp() / (2.0 * std::f64::consts::PI).sqrt();
+        let phi = libm::exp(-0.5f64 * 2.5 * 2.5) / (2.0 * std::f64::consts::PI).sqrt();
         assert!((noisy.expected_reading_pa(0.0) - 2e3 * phi).abs() < 1e-9);
         // A negative or non-finite noise SD is treated as none.
         assert_eq!(objective(5e3, f64::NAN).noise_pa, 0.0);

@@ -10,7 +10,7 @@ use crate::lm::Unknown;
 #[must_use]
 pub fn unknown(param: Param) -> Unknown {
     let (lower, upper, step) = match param {
-        Param::LogStiffness => (1e5f64.ln(), 1e9f64.ln(), 0.01),
+        Param::LogStiffness => (libm::log(1e5f64), libm::log(1e9f64), 0.01),
         Param::Dissipation => (0.0, 20.0, 0.05),
         Param::NonlinearExponent => (1.0, 3.5, 0.01),
         Param::ForefootMultiplier | Param::ToesMultiplier => (0.1, 10.0, 0.01),
@@ -19,7 +19,7 @@ pub fn unknown(param: Param) -> Unknown {
         Param::OffsetYaw => (-0.3, 0.3, 2e-3),
         Param::ExtraMtp => (-0.6, 0.9, 5e-3),
         Param::BlurSigma => (0.1, 5.0, 0.01),
-        Param::LogCeiling => (1e4f64.ln(), 5e6f64.ln(), 0.005),
+        Param::LogCeiling => (libm::log(1e4f64), libm::log(5e6f64), 0.005),
     };
     Unknown { lower, upper, step }
 }
@@ -38,7 +38,7 @@ pub fn starts(effect: Effect, max_measured_pa: f64) -> Vec<Vec<f64>> {
         Effect::GeometryOffset => vec![vec![0.0, 0.0, 0.0]],
         Effect::ToeFlexion => vec![vec![0.15]],
         Effect::SensorBlur => vec![vec![0.3], vec![1.2]],
-        Effect::SensorSaturation => vec![vec![max_measured_pa.max(1e4).ln()]],
+        Effect::SensorSaturation => vec![vec![libm::log(max_measured_pa.max(1e4))]],
     }
 }
 

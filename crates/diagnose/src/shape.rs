@@ -125,7 +125,7 @@ fn bump_basis(outline: &[DVec2], relief: &ReliefMap, spacing_m: f64) -> Vec<Vec<
             }
             let bump: Vec<(usize, f64)> = (0..relief.heights_m.len())
                 .filter_map(|n| {
-                    let w = (-(relief.node_m(n) - c).length_squared() / (2.0 * sd * sd)).exp();
+                    let w = libm::exp(-(relief.node_m(n) - c).length_squared() / (2.0 * sd * sd));
                     (w > 1e-3).then_some((n, w))
                 })
                 .collect();
@@ -158,7 +158,7 @@ fn fit_basis(
     let frames = &objective.fit_frames;
     let k0 = Param::LogStiffness
         .get(&current.model)
-        .unwrap_or(DEFAULT_STIFFNESS_PA_PER_M.ln());
+        .unwrap_or(libm::log(DEFAULT_STIFFNESS_PA_PER_M));
     let model_at = |x: &[f64]| {
         let mut m = current.model.clone();
         Param::LogStiffness.set(&mut m, x[0]);

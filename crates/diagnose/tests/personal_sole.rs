@@ -31,7 +31,7 @@ fn hidden_relief(side: Side, length_m: f64, width_m: f64) -> ReliefMap {
             .iter()
             .map(|(u, v, h)| {
                 let c = DVec2::new(u * length_m, medial * v * width_m);
-                h * (-(p - c).length_squared() / (2.0 * sd * sd)).exp()
+                h * libm::exp(-(p - c).length_squared() / (2.0 * sd * sd))
             })
             .sum();
     }

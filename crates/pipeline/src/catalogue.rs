@@ -157,7 +157,7 @@ impl Param {
     #[must_use]
     pub fn report_value(self, x: f64) -> f64 {
         match self {
-            Param::LogStiffness | Param::LogCeiling => x.exp(),
+            Param::LogStiffness | Param::LogCeiling => libm::exp(x),
             _ => x,
         }
     }
@@ -171,7 +171,7 @@ impl Param {
             _ => None,
         };
         match self {
-            Param::LogStiffness => linear.map(|l| l.stiffness_pa_per_m.ln()),
+            Param::LogStiffness => linear.map(|l| libm::log(l.stiffness_pa_per_m)),
             Param::Dissipation => linear.map(|l| l.dissipation_s_per_m),
             Param::NonlinearExponent => e.nonlinear_stiffness.map(|n| n.exponent),
             Param::ForefootMultiplier => e.regional_multipliers.map(|r| r.forefoot),
@@ -182,7 +182,7 @@ impl Param {
             Param::OffsetYaw => e.geometry_offset.map(|g| g.yaw_rad),
             Param::ExtraMtp => e.toe_flexion.map(|t| t.extra_mtp_rad),
             Param::BlurSigma => e.sensor_blur.map(|b| b.sigma_cells),
-            Param::LogCeiling => e.sensor_saturation.map(|s| s.ceiling_pa.ln()),
+            Param::LogCeiling => e.sensor_saturation.map(|s| libm::log(s.ceiling_pa)),
         }
     }
 
@@ -201,7 +201,7 @@ impl Param {
         match self {
             Param::LogStiffness => {
                 let mut l = linear(model);
-                l.stiffness_pa_per_m = x.exp();
+                l.stiffness_pa_per_m = libm::exp(x);
                 model.law = NormalLaw::Linear(l);
             }
             Param::Dissipation => {
@@ -240,7 +240,7 @@ impl Param {
             Param::BlurSigma => e.sensor_blur = Some(SensorBlur { sigma_cells: x }),
             Param::LogCeiling => {
                 e.sensor_saturation = Some(SensorSaturation {
-                    ceiling_pa: x.exp(),
+                    ceiling_pa: libm::exp(x),
                 });
             }
         }

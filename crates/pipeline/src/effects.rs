@@ -209,7 +209,7 @@ impl Effects {
             return Err(PipelineError::NonlinearNeedsLinearLaw);
         };
         let p = n.exponent;
-        let c1 = k * NONLINEAR_REFERENCE_DEPTH_M.powf(1.0 - p);
+        let c1 = k * libm::pow(NONLINEAR_REFERENCE_DEPTH_M, 1.0 - p);
         Ok(NormalLaw::Neptune(NeptunePowerLaw {
             c1,
             c2: p,

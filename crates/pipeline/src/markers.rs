@@ -63,7 +63,7 @@ pub(crate) fn pose_from_markers(
         let axis = hinge.axis.normalize();
         let flat = |v: DVec3| v - axis * v.dot(axis);
         let (a, b) = (flat(lm.toe - hinge.point_m), flat(in_foot - hinge.point_m));
-        axis.dot(a.cross(b)).atan2(a.dot(b))
+        libm::atan2(axis.dot(a.cross(b)), a.dot(b))
     });
     Some((Pose::at_rest(position, rotation), mtp))
 }

@@ -239,7 +239,7 @@ impl StartPoses {
         let ahead =
             DVec2::from_array(placement.to_lab_m((frame.origin_m + frame.anterior).to_array()));
         let anterior = ahead - heel_lab;
-        let q = DQuat::from_rotation_z(anterior.y.atan2(anterior.x));
+        let q = DQuat::from_rotation_z(libm::atan2(anterior.y, anterior.x));
         Self {
             markers: markers.map(|(m, foot)| (m.clone(), foot)),
             flat: Pose::at_rest(heel_lab.extend(0.01), q),

@@ -21,7 +21,7 @@ fn raised_heel(prepared: &PreparedTrial) -> ReliefMap {
     let centre = DVec2::new(0.12 * l, 0.0);
     for i in 0..r.heights_m.len() {
         let d2 = (r.node_m(i) - centre).length_squared();
-        r.heights_m[i] = 0.004 * (-d2 / (2.0 * 0.025f64.powi(2))).exp();
+        r.heights_m[i] = 0.004 * libm::exp(-d2 / (2.0 * 0.025f64.powi(2)));
     }
     r
 }

@@ -96,7 +96,7 @@ fn toes_pose_turns_shared_boundary_vertices_about_the_mtp_hinge() {
             // from the axis moves by the chord 2 r sin(angle / 2); 1e-9 m is float rounding.
             let v = pos(a) - axis_point;
             let r = (v - axis * v.dot(axis)).length();
-            let chord = 2.0 * r * (0.5 * angle).sin().abs();
+            let chord = 2.0 * r * libm::sin(0.5 * angle).abs();
             assert!(
                 (gap - chord).abs() < 1e-9,
                 "frame {i}: vertices {a}/{b} {gap} m apart, chord {chord}"

@@ -18,7 +18,7 @@ fn relief(prepared: &PreparedTrial) -> ReliefMap {
     let mut relief = ReliefMap::covering(lo, hi, 0.005).expect("a sole-sized raster");
     for i in 0..relief.heights_m.len() {
         let x = (relief.node_m(i).x - lo.x) / length;
-        let band = |centre: f64, width: f64| (-((x - centre) / width).powi(2)).exp();
+        let band = |centre: f64, width: f64| libm::exp(-((x - centre) / width).powi(2));
         relief.heights_m[i] = 0.004 * band(0.45, 0.08) - 0.0015 * band(0.72, 0.05);
     }
     relief

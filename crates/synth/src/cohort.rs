@@ -291,9 +291,9 @@ fn draw_subject(
             .clamp(30f64.to_radians(), 60f64.to_radians()),
         roll_over,
     };
-    let stiffness_factor = (options.stiffness_log_sd * rng.normal().clamp(-3.0, 3.0)).exp();
+    let stiffness_factor = libm::exp(options.stiffness_log_sd * rng.normal().clamp(-3.0, 3.0));
     let mut dissipation =
-        options.healthy_law.dissipation_s_per_m * (0.1 * rng.normal().clamp(-3.0, 3.0)).exp();
+        options.healthy_law.dissipation_s_per_m * libm::exp(0.1 * rng.normal().clamp(-3.0, 3.0));
     let mut multipliers = RegionMultipliers::default();
     if diabetic {
         let (lo, hi) = options.diabetic_forefoot_factor;

@@ -300,7 +300,7 @@ fn record_trial(
     let sensor = &model.sensor;
     let side = model.foot.side;
     // The grid direction closest to the lab's anterior (+x), which is (cos, -sin) in the grid.
-    let (sin, cos) = sensor.grid.angle_rad.sin_cos();
+    let (sin, cos) = libm::sincos(sensor.grid.angle_rad);
     let anterior = if cos.abs() >= sin.abs() {
         if cos >= 0.0 {
             AnteriorDirection::PlusX

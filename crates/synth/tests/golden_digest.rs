@@ -2,11 +2,11 @@
 //! both targets (`cargo test`, and `wasm-pack test --node crates/synth`). Golden values were
 //! printed by these tests natively (x86_64 Linux) and hold on wasm32 as stated below.
 //!
-//! Bit-exact on both: the noise stream (integer xoshiro256** and `libm` for Box-Muller) and
-//! the stored `f32` pressure frames. Not bit-exact: the `f64` force plate and markers, which
-//! differ in the last bits (measured: 3.5e-16 and 2e-15 relative) because the core's sines,
-//! exponentials and powers call the platform's libm natively and Rust's own on wasm32; so
-//! the whole-bundle digest is checked natively only and the `f64` parts with 1e-12.
+//! Bit-exact on both: the noise stream (integer xoshiro256** and `libm` for Box-Muller), the
+//! stored `f32` pressure frames, the `f64` force plate and markers, and so the whole bundle:
+//! every transcendental function of the workspace goes through the pure-Rust `libm` on both
+//! targets (before that, the platform's libm natively made the `f64` parts differ from wasm32
+//! in the last bits, 3.5e-16 and 2e-15 relative).
 
 use stancelab_synth::{synthesize, Rng, SensorModel, TruthModel};
 
@@ -64,7 +64,7 @@ both_targets_test!(
             .iter()
             .flatten()
             .sum();
-        // Last-bit differences of the platform libm, summed over a few hundred values: 1e-12.
+        // The same sums to 1e-12 as before the move to libm (last bits only).
         assert!(
             (plate - 1.532_603_447_248_028_2e4).abs() < 1e-12 * plate,
             "{plate:.17e}"
@@ -76,14 +76,14 @@ both_targets_test!(
     }
 );
 
-#[cfg(not(target_arch = "wasm32"))]
-#[test]
-fn bundle_bytes_are_golden_natively() {
-    let bytes = stancelab_trial::write_bundle(&trial()).unwrap();
-    let digest = fnv1a(bytes);
-    // Regenerated when the load-driven solver began recomputing the previous frame's heights
-    // (same values to the last bits; the f32 frames above did not change), and again when it
-    // gained the least-squares fallback for unreachable centres of pressure (push-off frames
-    // change; the frames digest above too).
-    assert_eq!(digest, 0x857e_b8ed_7fe9_61d4, "bundle digest {digest:#x}");
-}
+both_targets_test!(
+    fn bundle_bytes_are_golden() {
+        let bytes = stancelab_trial::write_bundle(&trial()).unwrap();
+        let digest = fnv1a(bytes);
+        // Regenerated when the load-driven solver began recomputing the previous frame's
+        // heights, when it gained the least-squares fallback for unreachable centres of
+        // pressure, and when std's transcendental functions gave way to libm's (the f64
+        // force plate and markers changed in the last bits; the f32 frames did not).
+        assert_eq!(digest, 0x4d94_b9b9_a5db_4846, "bundle digest {digest:#x}");
+    }
+);

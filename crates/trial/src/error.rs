@@ -5,6 +5,10 @@ use thiserror::Error;
 
 use crate::pressure::PRESSURE_FORMATS;
 
+/// Most characters of a file's text quoted in an error message
+/// ([`stancelab_core::text::quote`]).
+pub const QUOTE_CHARS: usize = 80;
+
 /// Anything that stops a trial from being imported, checked, bundled or unbundled.
 ///
 /// `file` is the name hint the caller passed (a file name, or a description such as "upload").

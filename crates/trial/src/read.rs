@@ -190,6 +190,15 @@ pub fn read_any(
         });
     }
     let trial = import_pressure(bytes, name, &import)?;
+    // The same checks `stancelab import` and a bundle write make, so that `info`, the page
+    // and `import` accept the same files.
+    trial.validate().map_err(|e| match e {
+        TrialError::Invalid { what, detail } => TrialError::Invalid {
+            what: format!("{what} in {}", stancelab_core::text::quote(name, 200)),
+            detail,
+        },
+        e => e,
+    })?;
     Ok((trial, FileKind::Pressure(format)))
 }
 

@@ -158,10 +158,11 @@ fn every_integer_and_float_dtype_decodes() {
         "n.npy",
         PressureUnit::Pa,
     );
-    assert_eq!(
-        negative.expect("i2").frames_pa,
-        [-5.0, -5.0],
-        "sign extension"
+    // Sign-extended to -5 (not 65531), then refused: a plate reads no suction.
+    let message = negative.expect_err("negative pressure").to_string();
+    assert!(
+        message.contains("holds -5 Pa") && message.contains(">= 0"),
+        "{message}"
     );
 }
 

@@ -212,8 +212,8 @@ impl AnkleStance {
     /// # Errors
     /// A bad model name or a point past the end.
     #[wasm_bindgen(js_name = pressurePa)]
-    pub fn pressure_pa(&self, model: &str, point: usize) -> Result<Vec<f32>, JsError> {
-        self.try_pressure_pa(model, point)
+    pub fn pressure_pa(&self, model: &str, point: f64) -> Result<Vec<f32>, JsError> {
+        self.try_pressure_pa(model, crate::js::index(point, "point")?)
             .map_err(|e| JsError::new(&e.to_string()))
     }
 

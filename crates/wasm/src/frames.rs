@@ -166,7 +166,7 @@ impl FrameSeries {
         if cells == 0 {
             return out;
         }
-        let (sin, cos) = grid.angle_rad.sin_cos();
+        let (sin, cos) = libm::sincos(grid.angle_rad);
         for frame in maps.frames_pa.chunks_exact(cells) {
             let (mut sum_pa, mut peak_pa, mut loaded) = (0.0, 0.0_f64, 0usize);
             let mut moment = DVec2::ZERO;

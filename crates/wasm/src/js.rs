@@ -44,3 +44,20 @@ pub(crate) fn from_js<T: DeserializeOwned + Default>(
         })?;
     serde_json::from_str(&text).map_err(|e| JsError::new(&format!("{what}: {e}")))
 }
+
+/// A JS number used as an index or count: a whole number from 0 to 2^32 - 1. (A `usize`
+/// parameter would take -1 as 4294967295 and NaN as 0 without a word.)
+///
+/// # Errors
+/// A JS `Error` naming `what` and the value, for anything else.
+pub(crate) fn index(value: f64, what: &str) -> Result<usize, JsError> {
+    if value.is_finite() && value >= 0.0 && value.fract() == 0.0 && value <= f64::from(u32::MAX) {
+        // Exact: a whole number below 2^32.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        Ok(value as usize)
+    } else {
+        Err(JsError::new(&format!(
+            "{what} is {value}; it must be a whole number from 0 (the first)"
+        )))
+    }
+}

@@ -14,7 +14,7 @@ use stancelab_pipeline::{ModelConfig, PrepareOptions};
 use wasm_bindgen::prelude::{wasm_bindgen, JsError, JsValue};
 
 use crate::frames::Which;
-use crate::js::{from_js, to_js};
+use crate::js::{from_js, index, to_js};
 use crate::session::{SessionCore, SessionError};
 use crate::trial::Trial;
 
@@ -291,8 +291,8 @@ impl Session {
     /// # Errors
     /// Throws past the last frame.
     #[wasm_bindgen(js_name = measuredFrameView)]
-    pub fn measured_frame_view(&self, f: usize) -> Result<Float32Array, JsError> {
-        self.view(Which::Measured, f)
+    pub fn measured_frame_view(&self, frame: f64) -> Result<Float32Array, JsError> {
+        self.view(Which::Measured, index(frame, "frame")?)
     }
 
     /// Simulated frame `f`, kPa, as a view over wasm memory.
@@ -300,8 +300,8 @@ impl Session {
     /// # Errors
     /// Throws past the last frame.
     #[wasm_bindgen(js_name = simulatedFrameView)]
-    pub fn simulated_frame_view(&self, f: usize) -> Result<Float32Array, JsError> {
-        self.view(Which::Simulated, f)
+    pub fn simulated_frame_view(&self, frame: f64) -> Result<Float32Array, JsError> {
+        self.view(Which::Simulated, index(frame, "frame")?)
     }
 
     /// Simulated minus measured frame `f`, kPa, as a view over wasm memory.
@@ -309,8 +309,8 @@ impl Session {
     /// # Errors
     /// Throws past the last frame.
     #[wasm_bindgen(js_name = differenceFrameView)]
-    pub fn difference_frame_view(&self, f: usize) -> Result<Float32Array, JsError> {
-        self.view(Which::Difference, f)
+    pub fn difference_frame_view(&self, frame: f64) -> Result<Float32Array, JsError> {
+        self.view(Which::Difference, index(frame, "frame")?)
     }
 
     /// Copies measured frame `f`, kPa, into `out` (length `cells`).
@@ -318,8 +318,8 @@ impl Session {
     /// # Errors
     /// Throws past the last frame or for a buffer of another length.
     #[wasm_bindgen(js_name = measuredFrameInto)]
-    pub fn measured_frame_into(&self, f: usize, out: &Float32Array) -> Result<(), JsError> {
-        self.copy_into(Which::Measured, f, out)
+    pub fn measured_frame_into(&self, frame: f64, out: &Float32Array) -> Result<(), JsError> {
+        self.copy_into(Which::Measured, index(frame, "frame")?, out)
     }
 
     /// Copies simulated frame `f`, kPa, into `out`.
@@ -327,8 +327,8 @@ impl Session {
     /// # Errors
     /// Throws past the last frame or for a buffer of another length.
     #[wasm_bindgen(js_name = simulatedFrameInto)]
-    pub fn simulated_frame_into(&self, f: usize, out: &Float32Array) -> Result<(), JsError> {
-        self.copy_into(Which::Simulated, f, out)
+    pub fn simulated_frame_into(&self, frame: f64, out: &Float32Array) -> Result<(), JsError> {
+        self.copy_into(Which::Simulated, index(frame, "frame")?, out)
     }
 
     /// Copies simulated minus measured frame `f`, kPa, into `out`.
@@ -336,8 +336,8 @@ impl Session {
     /// # Errors
     /// Throws past the last frame or for a buffer of another length.
     #[wasm_bindgen(js_name = differenceFrameInto)]
-    pub fn difference_frame_into(&self, f: usize, out: &Float32Array) -> Result<(), JsError> {
-        self.copy_into(Which::Difference, f, out)
+    pub fn difference_frame_into(&self, frame: f64, out: &Float32Array) -> Result<(), JsError> {
+        self.copy_into(Which::Difference, index(frame, "frame")?, out)
     }
 
     /// Largest measured or simulated value over every frame, kPa: the shared colour scale.
@@ -358,7 +358,8 @@ impl Session {
     /// # Errors
     /// Throws for an unknown map or past the last frame.
     #[wasm_bindgen(js_name = peakCell)]
-    pub fn peak_cell(&self, which_map: &str, f: usize) -> Result<i32, JsError> {
+    pub fn peak_cell(&self, which_map: &str, frame: f64) -> Result<i32, JsError> {
+        let f = index(frame, "frame")?;
         let w = which(which_map)?;
         self.frame(w, f)?;
         Ok(self

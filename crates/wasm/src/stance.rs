@@ -257,9 +257,9 @@ impl DefaultStance {
     /// # Errors
     /// Throws an `Error` past the last frame.
     #[wasm_bindgen(js_name = pressureMapKpa)]
-    pub fn pressure_map_kpa(&self, k: usize) -> Result<Vec<f32>, JsError> {
+    pub fn pressure_map_kpa(&self, frame: f64) -> Result<Vec<f32>, JsError> {
         let mut map = Vec::new();
-        self.map_into(k, &mut map)?;
+        self.map_into(crate::js::index(frame, "frame")?, &mut map)?;
         Ok(map.iter().map(|p| (p * 1e-3) as f32).collect())
     }
 }
@@ -326,13 +326,14 @@ impl RigidContact {
         stiffness_pa_per_m: f64,
         dissipation_s_per_m: f64,
     ) -> Result<RigidContact, JsError> {
-        Ok(Self::build(
+        Self::build(
             mesh_bytes,
             mesh_name,
             poses_csv,
             stiffness_pa_per_m,
             dissipation_s_per_m,
-        )?)
+        )
+        .map_err(|e| JsError::new(&stancelab_core::text::one_line(&e.to_string())))
     }
 
     /// Number of elements (mesh triangles).

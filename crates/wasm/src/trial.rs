@@ -4,6 +4,7 @@
 //! The files are read by `stancelab_trial::read_any`, as `stancelab info` / `stancelab import`
 //! read them from disk; here the page hands over the bytes.
 
+use stancelab_core::text::one_line;
 use stancelab_pipeline::TrialSummary;
 use stancelab_trial::{add_kinetics, read_any, read_kinetics, FileKind, KineticsParts};
 pub use stancelab_trial::{PitchMm, ReadError as TrialLoadError, ReadOptions as TrialOptions};
@@ -92,7 +93,7 @@ impl Trial {
         options: Option<JsValue>,
     ) -> Result<Trial, JsError> {
         let options: TrialOptions = from_js(options, "trial options")?;
-        Ok(Self::read(bytes, file_name, &options)?)
+        Self::read(bytes, file_name, &options).map_err(|e| JsError::new(&one_line(&e.to_string())))
     }
 
     /// Adds the force plates and markers of a `.mot`/`.sto`, `.trc` or `.c3d` file.
@@ -101,7 +102,8 @@ impl Trial {
     /// Throws an `Error` with the reader's message; the trial is then unchanged.
     #[wasm_bindgen(js_name = addKinetics)]
     pub fn add_kinetics_js(&mut self, bytes: &[u8], file_name: &str) -> Result<(), JsError> {
-        Ok(self.add_kinetics(bytes, file_name)?)
+        self.add_kinetics(bytes, file_name)
+            .map_err(|e| JsError::new(&one_line(&e.to_string())))
     }
 
     /// What the file holds, as a plain object (the keys of `stancelab info --json`).

@@ -62,8 +62,8 @@ both_targets_test!(
         // Rotate the unit square by 30 degrees about x, then 45 degrees about z: area is
         // invariant. sin/cos and the cross product round at ~1e-16; 1e-14 absolute is
         // 100 ulps of 1.0, and the same tolerance must hold on wasm32.
-        let (s30, c30) = 30f64.to_radians().sin_cos();
-        let (s45, c45) = 45f64.to_radians().sin_cos();
+        let (s30, c30) = libm::sincos(30f64.to_radians());
+        let (s45, c45) = libm::sincos(45f64.to_radians());
         let rotated_m: Vec<f64> = SQUARE_M
             .chunks_exact(3)
             .flat_map(|p| {

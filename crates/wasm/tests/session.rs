@@ -160,7 +160,7 @@ both_targets_test!(
             s.series("cop_lab_x_m", "measured").unwrap()[f],
             s.series("cop_lab_y_m", "measured").unwrap()[f],
         );
-        let (sin, cos) = p.grid().angle_rad.sin_cos();
+        let (sin, cos) = libm::sincos(p.grid().angle_rad);
         assert!((lx - (p.grid().origin_m.x + cos * x - sin * y)).abs() < 1e-12);
         assert!((ly - (p.grid().origin_m.y + sin * x + cos * y)).abs() < 1e-12);
         // No CoP exactly where there is no load.

@@ -31,7 +31,7 @@ fn a_relief_model_goes_through_session_options_set_model_and_model() {
         ReliefMap::covering(DVec2::new(0.0, -0.06), DVec2::new(0.27, 0.06), 0.006).unwrap();
     for i in 0..relief.heights_m.len() {
         let p = relief.node_m(i);
-        relief.heights_m[i] = 0.002 * (p.x * 37.0).sin() * (p.y * 23.0).cos();
+        relief.heights_m[i] = 0.002 * libm::sin(p.x * 37.0) * libm::cos(p.y * 23.0);
     }
     let model = ModelConfig {
         relief: Some(relief),

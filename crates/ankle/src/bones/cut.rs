@@ -352,7 +352,7 @@ pub fn from_meshes(
         radius_m: axis.radius_m,
         fit_radius_m: fit.radius_m,
         rms_residual_m: fit.rms_residual_m,
-        axis_to_joint_axis_rad: fit.axis_direction.dot(joint).abs().min(1.0).acos(),
+        axis_to_joint_axis_rad: libm::acos(fit.axis_direction.dot(joint).abs().min(1.0)),
         placed_min_gap_m: placed_min,
         talus_shift_m: shift,
     };

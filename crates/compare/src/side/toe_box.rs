@@ -63,7 +63,7 @@ fn toe_box_bulge_m(maps: &MapSeries, frame: &FootFrame) -> Option<f64> {
         (xx + d.x * d.x, xy + d.x * d.y, yy + d.y * d.y)
     });
     // Major axis of the 2 x 2 covariance, as core's `footprint::measure` finds a footprint's.
-    let axis = DVec2::from_angle(0.5 * (2.0 * sxy).atan2(sxx - syy));
+    let axis = DVec2::from_angle(0.5 * libm::atan2(2.0 * sxy, sxx - syy));
     let cos = axis.dot(frame.anterior);
     if cos.abs() < 0.5 {
         return None;

@@ -333,7 +333,7 @@ pub fn measure(image: &PressureImage, mask: &[bool]) -> Result<FootprintShape, I
         syy += d.y * d.y;
     }
     // Major axis of the 2 x 2 covariance.
-    let mut axis = DVec2::from_angle(0.5 * (2.0 * sxy).atan2(sxx - syy));
+    let mut axis = DVec2::from_angle(0.5 * libm::atan2(2.0 * sxy, sxx - syy));
     let along = |p: DVec2, a: DVec2| (p - centroid).dot(a);
     let half_cell =
         |a: DVec2| 0.5 * (a.x.abs() * image.pitch_col_m + a.y.abs() * image.pitch_row_m);

@@ -155,6 +155,7 @@ pub const FLAT_FOOT_CONTACT_DEPTH_M: f64 = 0.004;
 
 /// Parameters of the parametric sole.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SoleParams {
     /// Which foot.
     pub side: Side,
@@ -243,6 +244,7 @@ impl Default for SoleParams {
 /// lateral at (17 %, -26 %, 24 %), lateral lower and further back; head centres at hinge height;
 /// the hallux tip 2 mm inside the outline's front, 20 mm up (y signs for the right foot).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Landmarks {
     /// Posterior calcaneus marker.
     pub calcaneus: DVec3,

@@ -7,7 +7,7 @@ use crate::error::InputError;
 
 /// Friction law of each element, applied against the element's slip velocity on the ground.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
 pub enum Friction {
     /// No tangential force.
     None,

@@ -9,6 +9,7 @@ use crate::error::InputError;
 /// `U = sum C_ij (I1b - 3)^i (I2b - 3)^j + (J - 1)^2 / D1`, with `I1b`, `I2b` the deviatoric
 /// invariants. Coefficients in Pa, `D1` in 1/Pa.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PolynomialTissue {
     /// `C10`, Pa.
     pub c10_pa: f64,
@@ -65,7 +66,7 @@ impl PolynomialTissue {
     #[must_use]
     pub fn confined_stress(&self, strain: f64) -> (f64, f64) {
         let lambda = 1.0 - strain;
-        let t = lambda.cbrt(); // lambda^(1/3)
+        let t = libm::cbrt(lambda); // lambda^(1/3)
         let t2 = t * t;
         let inv_t = 1.0 / t;
         let inv_t2 = inv_t * inv_t;
@@ -97,6 +98,7 @@ pub const MAX_COLUMN_STRAIN: f64 = 0.9;
 /// A soft-tissue column of local thickness `h` per element: `F = A s(d / h) (1 + c d_dot)`, with
 /// `s` the confined compressive stress of [`PolynomialTissue`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct HyperelasticColumn {
     /// The tissue's strain energy coefficients.
     pub tissue: PolynomialTissue,

@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 pub use friction::Friction;
 pub use hyperelastic::{HyperelasticColumn, PolynomialTissue};
-pub use linear::LinearSpringDamper;
+pub use linear::{LinearSpringDamper, STIFFNESS_RANGE_PA_PER_M};
 pub use neptune::NeptunePowerLaw;
 pub use stiffness::{confined_layer_stiffness, RegionalModuli};
 

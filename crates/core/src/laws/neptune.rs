@@ -19,6 +19,7 @@ use crate::error::InputError;
 /// term `4 w sqrt(A)` dominates, so the total force of this law grows with mesh refinement: it
 /// was calibrated for 66 elements and is not mesh-convergent.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct NeptunePowerLaw {
     /// Stiffness coefficient, N/m^c2. Table II prints "60,00,000", read as 6,000,000.
     pub c1: f64,
@@ -111,9 +112,9 @@ impl NeptunePowerLaw {
         if d_m <= 0.0 {
             return (0.0, 0.0, 0.0);
         }
-        let spring = self.c1 * d_m.powf(self.c2);
-        let rate = d_dot_m_s.abs().powf(self.c5);
-        let d_c4 = d_m.powf(self.c4);
+        let spring = self.c1 * libm::pow(d_m, self.c2);
+        let rate = libm::pow(d_dot_m_s.abs(), self.c5);
+        let d_c4 = libm::pow(d_m, self.c4);
         let damper = -self.c3 * d_c4 * rate * d_dot_m_s.signum();
         let f = area_factor * (spring + damper);
         if f <= 0.0 {
@@ -123,7 +124,7 @@ impl NeptunePowerLaw {
         let df_ddot = if d_dot_m_s == 0.0 {
             0.0
         } else {
-            area_factor * (-self.c3 * d_c4 * self.c5 * d_dot_m_s.abs().powf(self.c5 - 1.0))
+            area_factor * (-self.c3 * d_c4 * self.c5 * libm::pow(d_dot_m_s.abs(), self.c5 - 1.0))
         };
         (f, df_dd, df_ddot)
     }

@@ -16,6 +16,7 @@ pub fn confined_layer_stiffness(modulus_pa: f64, poisson: f64, thickness_m: f64)
 /// Young's moduli of plantar soft tissue by region (seed 003_b8978b31d29a84d2.txt, Table 1:
 /// heel 800 kPa, forefoot 700, toes 600, rest 200; Poisson ratio 0.4).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RegionalModuli {
     /// Plantar heel, Pa.
     pub heel_pa: f64,

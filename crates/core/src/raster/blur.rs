@@ -5,7 +5,7 @@
 fn gaussian_kernel(sigma: f64) -> Vec<f64> {
     let radius = (3.0 * sigma).ceil() as i64;
     let w: Vec<f64> = (-radius..=radius)
-        .map(|i| (-0.5 * (i as f64 / sigma).powi(2)).exp())
+        .map(|i| libm::exp(-0.5 * (i as f64 / sigma).powi(2)))
         .collect();
     let total: f64 = w.iter().sum();
     w.iter().map(|x| x / total).collect()

@@ -25,6 +25,7 @@ pub const PITCH_RANGE_M: (f64, f64) = (1e-5, 1.0);
 ///
 /// Lengths in metres, angle in radians. Check a grid with [`SensorGrid::validate`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SensorGrid {
     /// Number of rows (cells along grid-local y).
     pub rows: usize,
@@ -118,7 +119,7 @@ impl SensorGrid {
     /// Unit lab direction of the grid-local x axis, `(cos angle, sin angle)`.
     #[must_use]
     pub fn x_axis(&self) -> DVec2 {
-        let (sin, cos) = self.angle_rad.sin_cos();
+        let (sin, cos) = libm::sincos(self.angle_rad);
         DVec2::new(cos, sin)
     }
 

@@ -36,7 +36,7 @@ pub fn thickness_factors(sole: &SoleMesh, exponent: f64) -> Vec<f64> {
     h.iter()
         .map(|&h_i| {
             if h_i > 0.0 {
-                (mean_h / h_i).powf(exponent)
+                libm::pow(mean_h / h_i, exponent)
             } else {
                 1.0
             }

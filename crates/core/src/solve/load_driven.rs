@@ -34,6 +34,7 @@ pub struct LoadFrame {
 
 /// Settings of the load-driven solver.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LoadDrivenOptions {
     /// Below this vertical load (N) only the height is solved and the tilt is held from the
     /// previous frame: the centre of pressure of a near-zero load is noise.

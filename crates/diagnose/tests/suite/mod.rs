@@ -151,7 +151,7 @@ pub fn build(case: &Case) -> (TruthModel, HiddenEffects, ModelConfig) {
     truth.law = match model.effects.nonlinear_stiffness {
         // The same power law the pipeline builds (crates/pipeline/src/effects.rs).
         Some(n) => {
-            let c1 = K * NONLINEAR_REFERENCE_DEPTH_M.powf(1.0 - n.exponent);
+            let c1 = K * libm::pow(NONLINEAR_REFERENCE_DEPTH_M, 1.0 - n.exponent);
             NormalLaw::Neptune(NeptunePowerLaw {
                 c1,
                 c2: n.exponent,
@@ -198,7 +198,7 @@ pub fn parameter_error(effect: Effect, d: &Diagnosis) -> Option<f64> {
         Effect::ThicknessStiffness => rel(get("thickness_exponent")?, THICKNESS_BETA),
         Effect::GeometryOffset => {
             let (x, y) = (get("x_m")?, get("y_m")?);
-            ((x - OFFSET_M[0]).hypot(y - OFFSET_M[1])) / OFFSET_M[0].hypot(OFFSET_M[1])
+            (libm::hypot(x - OFFSET_M[0], y - OFFSET_M[1])) / libm::hypot(OFFSET_M[0], OFFSET_M[1])
         }
         Effect::ToeFlexion => rel(get("extra_mtp_rad")?, EXTRA_MTP_RAD),
         Effect::SensorBlur => rel(get("sigma_cells")?, BLUR_SIGMA),

@@ -154,7 +154,7 @@ pub(super) fn calibrate(
             .clamp(0.0, 0.16);
         let m = &mut model.stiffness.multipliers.midfoot;
         if peaks.midfoot_pa > 0.0 {
-            *m = (*m * (target.midfoot_pa / peaks.midfoot_pa).powf(1.0 / MIDFOOT_EXPONENT))
+            *m = (*m * libm::pow(target.midfoot_pa / peaks.midfoot_pa, 1.0 / MIDFOOT_EXPONENT))
                 .clamp(0.3, 8.0);
         }
         peaks = peaks_of(model)?;

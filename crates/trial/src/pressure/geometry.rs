@@ -192,7 +192,7 @@ impl GridPlacement {
     /// Maps a grid-frame point, m, to the lab frame, m.
     #[must_use]
     pub fn to_lab_m(&self, grid_m: [f64; 2]) -> [f64; 2] {
-        let (sin, cos) = self.angle_rad.sin_cos();
+        let (sin, cos) = libm::sincos(self.angle_rad);
         [
             self.origin_m[0] + cos * grid_m[0] - sin * grid_m[1],
             self.origin_m[1] + sin * grid_m[0] + cos * grid_m[1],

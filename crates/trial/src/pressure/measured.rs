@@ -88,7 +88,7 @@ impl MeasuredPressure {
     }
 
     /// Checks the invariants: non-empty grid, frames a whole number of grids, mask and layout of the grid's size,
-    /// positive finite rate, pitches and areas, finite pressures.
+    /// positive finite rate, pitches and areas, finite pressures that are not negative.
     ///
     /// # Errors
     /// [`TrialError::Invalid`] saying which invariant failed.
@@ -130,7 +130,16 @@ impl MeasuredPressure {
         }
         if let Some(index) = self.frames_pa.iter().position(|value| !value.is_finite()) {
             return Err(bad(format!(
-                "frame {} cell {} holds {}; pressures must be finite (mark missing cells in the mask)",
+                "frame {} cell {} holds {} Pa; pressures must be finite, at most {:.1e} kPa (mark missing cells in the mask)",
+                index / cells,
+                index % cells,
+                self.frames_pa[index],
+                f64::from(f32::MAX) * 1e-3
+            )));
+        }
+        if let Some(index) = self.frames_pa.iter().position(|value| *value < 0.0) {
+            return Err(bad(format!(
+                "frame {} cell {} holds {} Pa; pressures must be >= 0 (a plate reads no suction: remove the sensor's baseline offset or set negative readings to 0 before export)",
                 index / cells,
                 index % cells,
                 self.frames_pa[index]

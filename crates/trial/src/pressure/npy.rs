@@ -13,7 +13,9 @@ use super::geometry::{GridPlacement, SensorLayout};
 use super::text::check_size;
 use super::{ImportOptions, MeasuredPressure};
 use crate::error::TrialError;
+use crate::error::QUOTE_CHARS;
 use crate::model::{Provenance, Trial};
+use stancelab_core::text::quote;
 
 /// The first six bytes of every `.npy` file.
 pub(crate) const MAGIC: &[u8] = b"\x93NUMPY";
@@ -259,7 +261,13 @@ fn split_header<'a>(bytes: &'a [u8], file: &str) -> Result<(&'a str, &'a [u8]), 
 /// Parses `{'descr': '<f4', 'fortran_order': False, 'shape': (205, 60, 21), }`.
 fn parse_header(text: &str, file: &str) -> Result<Header, TrialError> {
     let bad = |what: &str| {
-        TrialError::malformed(file, format!("the .npy header `{}` {what}", text.trim()))
+        TrialError::malformed(
+            file,
+            format!(
+                "the .npy header `{}` {what}",
+                quote(text.trim(), QUOTE_CHARS)
+            ),
+        )
     };
     let descr = quoted_value(text, "descr").ok_or_else(|| bad("has no 'descr' string"))?;
     let fortran_order = match after_key(text, "fortran_order").map(|rest| rest.trim_start()) {

@@ -302,8 +302,8 @@ fn add_rounded_edge(rim: &Rim, plantar_len: usize, edge_m: f64, parts: &mut Part
     let positions = &mut parts.positions;
     let ring_point = |k: usize, i: usize| {
         let theta = thetas[i][k];
-        let xy = inner[i] + normals[i] * radii[i] * theta.sin();
-        xy.extend(positions[i].z + heights[i] * (1.0 - theta.cos()))
+        let xy = inner[i] + normals[i] * radii[i] * libm::sin(theta);
+        xy.extend(positions[i].z + heights[i] * (1.0 - libm::cos(theta)))
     };
     let ring: Vec<DVec3> = (1..=rings)
         .flat_map(|k| (0..n).map(move |i| (k, i)))
@@ -322,8 +322,8 @@ fn add_rounded_edge(rim: &Rim, plantar_len: usize, edge_m: f64, parts: &mut Part
             ];
             // Outward normal of the ellipse (x = a sin t, z = b (1 - cos t)): (b sin t, -a cos t).
             let (a_mid, b_mid) = (0.5 * (radii[i] + radii[j]), 0.5 * (heights[i] + heights[j]));
-            let outward = (normals[i] + normals[j]).normalize() * (b_mid * theta_mid.sin());
-            let outward = outward.extend(-a_mid * theta_mid.cos());
+            let outward = (normals[i] + normals[j]).normalize() * (b_mid * libm::sin(theta_mid));
+            let outward = outward.extend(-a_mid * libm::cos(theta_mid));
             let p = |v: u32| parts.positions[v as usize];
             // Split along the shorter diagonal.
             let quad = if p(a).distance(p(c)) <= p(b).distance(p(d)) {
@@ -357,7 +357,10 @@ fn even_arc_angles(a: f64, b: f64, rings: usize) -> Vec<f64> {
     let mut cum = vec![0.0; SAMPLES + 1];
     for s in 1..=SAMPLES {
         let (t0, t1) = (angle(s - 1), angle(s));
-        let d = (a * (t1.sin() - t0.sin())).hypot(b * (t0.cos() - t1.cos()));
+        let d = libm::hypot(
+            a * (libm::sin(t1) - libm::sin(t0)),
+            b * (libm::cos(t0) - libm::cos(t1)),
+        );
         cum[s] = cum[s - 1] + d;
     }
     let total = cum[SAMPLES];

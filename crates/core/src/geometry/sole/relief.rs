@@ -66,7 +66,7 @@ fn bump(a: f64, b: f64, x: f64) -> f64 {
     if x <= a || x >= b {
         0.0
     } else {
-        (std::f64::consts::PI * (x - a) / (b - a)).sin().powi(2)
+        libm::sin(std::f64::consts::PI * (x - a) / (b - a)).powi(2)
     }
 }
 
@@ -83,7 +83,7 @@ impl Anatomy {
         };
         let bulge = MTH_PARABOLA * length_m;
         let mth = [0.0, 0.25, 0.5, 0.75, 1.0]
-            .map(|f: f64| m1.lerp(m5, f) + distal * bulge * (std::f64::consts::PI * f).sin());
+            .map(|f: f64| m1.lerp(m5, f) + distal * bulge * libm::sin(std::f64::consts::PI * f));
         let shift = distal * CUT_DISTAL_OF_HEADS * length_m;
         let pads = [
             at(HALLUX_PAD),
@@ -137,7 +137,7 @@ impl Anatomy {
         let arch = 0.016 * bump(0.17, 0.70, u) * smoothstep(-0.21, 0.30, v);
         let gauss = |c: DVec2, sx: f64, sy: f64| {
             let d = p - c;
-            (-(d.x / sx).powi(2) - (d.y / sy).powi(2)).exp()
+            libm::exp(-(d.x / sx).powi(2) - (d.y / sy).powi(2))
         };
         let sigma_head = 0.10 * self.width_m;
         let under_head = self

@@ -218,7 +218,7 @@ mod tests {
             ReliefMap::covering(DVec2::new(0.0, -0.06), DVec2::new(0.25, 0.06), 0.006).unwrap();
         for i in 0..f.heights_m.len() {
             let p = f.node_m(i);
-            f.heights_m[i] = 0.003 * (p.x * 40.0).sin() * (p.y * 30.0).cos();
+            f.heights_m[i] = 0.003 * libm::sin(p.x * 40.0) * libm::cos(p.y * 30.0);
         }
         let shaped = sole.with_relief(&f);
         assert_eq!(shaped.mesh.triangles, sole.mesh.triangles);

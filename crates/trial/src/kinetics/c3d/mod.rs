@@ -17,6 +17,9 @@ mod plates;
 
 use bytes::{Processor, Words};
 use params::Params;
+use stancelab_core::text::quote;
+
+use crate::error::QUOTE_CHARS;
 
 use super::{metres_per_unit, y_up_to_z_up, ForcePlate, KineticsError, Markers, LENGTH_UNITS};
 
@@ -286,7 +289,10 @@ fn lab_frame(file: &str, params: &Params) -> Result<(ToLab, f64), KineticsError>
             return Err(params.error(
                 "POINT",
                 "Y_SCREEN",
-                format!("is `{other}`; only +Z (z up) and +Y (y up) labs are supported"),
+                format!(
+                    "is `{}`; only +Z (z up) and +Y (y up) labs are supported",
+                    quote(other, QUOTE_CHARS)
+                ),
             ))
         }
     };

@@ -5,7 +5,9 @@
 //! section's size.
 
 use super::bytes::Words;
+use crate::error::QUOTE_CHARS;
 use crate::kinetics::KineticsError;
+use stancelab_core::text::{one_line, quote};
 
 /// A parameter's values as stored.
 #[derive(Clone, Debug, PartialEq)]
@@ -182,8 +184,12 @@ impl Params {
     ) -> KineticsError {
         KineticsError::BadC3d {
             file: self.file.clone(),
-            location: format!("parameter {group}:{name}"),
-            detail: detail.into(),
+            location: format!(
+                "parameter {}:{}",
+                quote(group, QUOTE_CHARS),
+                quote(name, QUOTE_CHARS)
+            ),
+            detail: one_line(&detail.into()),
         }
     }
 

@@ -24,7 +24,9 @@
 
 use super::params::Params;
 use super::AnalogChannels;
+use crate::error::QUOTE_CHARS;
 use crate::kinetics::{ForcePlate, KineticsError, UNLOADED_BELOW_N};
+use stancelab_core::text::quote;
 
 type Vec3 = [f64; 3];
 
@@ -286,7 +288,7 @@ fn channel_factors(
             file: params.file.clone(),
             location: format!("parameter ANALOG:UNITS of channel {}", c + 1),
             quantity,
-            units: unit_of(c).to_owned(),
+            units: quote(unit_of(c), QUOTE_CHARS),
             accepted,
         };
     let mut factors = Vec::with_capacity(columns.len());
