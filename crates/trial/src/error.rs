@@ -101,6 +101,20 @@ pub enum TrialError {
         /// Extra advice, starting with "; " or empty.
         hint: &'static str,
     },
+    /// A cell whose number is beyond the largest pressure a recording stores (f32, about 3.4e38 Pa).
+    #[error("{file}, line {line}, frame {frame}, cell {cell}: `{text}` is beyond the largest pressure a recording stores (3.4e38 Pa); the number is corrupt, export the file again")]
+    PressureOutOfRange {
+        /// File name hint.
+        file: String,
+        /// Line (1-based), 0 in a binary file.
+        line: usize,
+        /// Frame number (1-based).
+        frame: usize,
+        /// Cell or sensor (0-based).
+        cell: usize,
+        /// The number as the file gives it.
+        text: String,
+    },
     /// A cell masked in one frame and measured in another (the mask must be the same in every frame).
     #[error("{file}, line {line}: cell {cell} of frame {frame} is {now} but it was {before} in frame 1; a masked cell (outside the insole outline) must be masked in every frame")]
     MaskChanged {

@@ -270,3 +270,25 @@ fn not_a_c3d_file_is_an_error() {
         Err(KineticsError::Truncated { .. })
     ));
 }
+
+#[test]
+fn a_float_c3d_whose_plate_channels_hold_nan_is_refused() {
+    let mut bytes = real("Walking_Hybrid_1_1.c3d");
+    // Header words (1-based, little-endian u16): 2 = points, 3 = analog words per frame,
+    // 9 = first 512-byte block of the data. A float frame is 4 words per point, then the analog.
+    let word = |k: usize| usize::from(u16::from_le_bytes([bytes[2 * k - 2], bytes[2 * k - 1]]));
+    let (points, analog_words, data_block) = (word(2), word(3), word(9));
+    let first_analog = (data_block - 1) * 512 + points * 16;
+    for value in bytes[first_analog..first_analog + 4 * analog_words].chunks_exact_mut(4) {
+        value.copy_from_slice(&f32::NAN.to_le_bytes());
+    }
+    match read_c3d(&bytes, "nan.c3d") {
+        Err(KineticsError::BadC3d {
+            location, detail, ..
+        }) => {
+            assert_eq!(location, "analog sample 1 of plate 1");
+            assert!(detail.contains("not finite"), "{detail}");
+        }
+        other => panic!("expected BadC3d, got {other:?}"),
+    }
+}

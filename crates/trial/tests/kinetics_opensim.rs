@@ -231,3 +231,29 @@ fn a_trc_header_claiming_a_billion_frames_is_an_error_not_an_allocation() {
         other => panic!("expected Truncated, got {other:?}"),
     }
 }
+
+#[test]
+fn a_trc_coordinate_beyond_the_range_of_numbers_is_refused() {
+    let text = String::from_utf8(real("subject01_walk1.trc")).expect("utf8");
+    // 617e247620 mm parses as infinity: an exponent typed over a digit, not a position.
+    let bad = text.replacen("617.247620", "617e247620", 1);
+    let err = read_trc(bad.as_bytes(), "walk1.trc").expect_err("infinite");
+    assert_eq!(
+        err.to_string(),
+        "walk1.trc, line 7: `617e247620` is infinite (X of marker `R.ASIS`)"
+    );
+}
+
+#[test]
+fn a_ground_reaction_row_without_a_force_is_refused() {
+    let text = String::from_utf8(real("subject01_walk1_grf.mot")).expect("utf8");
+    // The first row's ground_force_vy (745.466 N vertical, y up) written as NaN.
+    let bad = text.replacen("745.4661142", "NaN", 1);
+    let table = read_mot(bad.as_bytes(), "grf.mot").expect("NaN is a number to the table");
+    match grf_force_plates(&table, "grf.mot") {
+        Err(KineticsError::Missing { what, .. }) => {
+            assert_eq!(what, "the force of `ground_force` at sample 1 (t = 0 s)")
+        }
+        other => panic!("expected Missing, got {other:?}"),
+    }
+}

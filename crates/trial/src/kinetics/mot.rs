@@ -236,6 +236,17 @@ pub fn grf_force_plates(
         let at = |c: &[f64], i: usize| c.get(i).copied().unwrap_or(f64::NAN);
         for i in 0..n {
             let force = y_up_to_z_up([at(vx, i), at(vy, i), at(vz, i)]);
+            if force.iter().any(|v| !v.is_finite()) {
+                return Err(KineticsError::Missing {
+                    file: file.to_owned(),
+                    what: format!(
+                        "the force of `{stem}force` at sample {} (t = {} s)",
+                        i + 1,
+                        table.time_s.get(i).copied().unwrap_or(f64::NAN)
+                    ),
+                    hint: "every row needs a number in the force_v{x,y,z} columns (0 where no foot is on the plate)".to_owned(),
+                });
+            }
             let loaded = force[2] >= UNLOADED_BELOW_N;
             let cop = y_up_to_z_up([at(px, i), at(py, i), at(pz, i)]);
             let torque = y_up_to_z_up([at(tx, i), at(ty, i), at(tz, i)]);

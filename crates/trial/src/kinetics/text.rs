@@ -16,21 +16,24 @@ pub(crate) fn decode(bytes: &[u8]) -> Cow<'_, str> {
     String::from_utf8_lossy(bytes)
 }
 
-/// Parses one numeric field; the error names the file, line and what the field is.
+/// Parses one numeric field; the error names the file, line and what the field is. `NaN` reads
+/// as a gap; an infinite value (`inf`, or `1e999` beyond f64) is refused.
 pub(crate) fn parse_number(
     field: &str,
     file: &str,
     line: usize,
     what: &dyn Fn() -> String,
 ) -> Result<f64, KineticsError> {
-    field
-        .trim()
-        .parse::<f64>()
-        .map_err(|_| KineticsError::BadLine {
-            file: file.to_owned(),
-            line,
-            detail: format!("`{}` is not a number ({})", field.trim(), what()),
-        })
+    let bad = |problem: &str| KineticsError::BadLine {
+        file: file.to_owned(),
+        line,
+        detail: format!("`{}` is {problem} ({})", field.trim(), what()),
+    };
+    match field.trim().parse::<f64>() {
+        Ok(value) if value.is_infinite() => Err(bad("infinite")),
+        Ok(value) => Ok(value),
+        Err(_) => Err(bad("not a number")),
+    }
 }
 
 /// Checks that samples at `time_s` are uniformly spaced and returns the rate (Hz) from the whole span.

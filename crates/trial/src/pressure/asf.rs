@@ -19,7 +19,8 @@ use super::text::{
     check_header_size, check_size, number_and_unit, numbered_lines, reserve_bound, HeaderMap,
 };
 use super::units::{
-    metres_per, square_metres_per, PressureUnit, AREA_UNITS_ACCEPTED, LENGTH_UNITS_ACCEPTED,
+    metres_per, square_metres_per, stored_pa, PressureUnit, AREA_UNITS_ACCEPTED,
+    LENGTH_UNITS_ACCEPTED,
 };
 use super::{ImportOptions, MeasuredPressure};
 use crate::error::TrialError;
@@ -320,7 +321,13 @@ fn read_row(
                     text: token.to_owned(),
                     hint: "; F-Scan cells are numbers or `B` (outside the insole)",
                 })?;
-            (value * pa_per_unit) as f32
+            stored_pa(value * pa_per_unit).ok_or_else(|| TrialError::PressureOutOfRange {
+                file: file.to_owned(),
+                line: line_number,
+                frame,
+                cell,
+                text: token.to_owned(),
+            })?
         } else {
             0.0
         };

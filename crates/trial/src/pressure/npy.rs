@@ -11,6 +11,7 @@
 
 use super::geometry::{GridPlacement, SensorLayout};
 use super::text::check_size;
+use super::units::stored_pa;
 use super::{ImportOptions, MeasuredPressure};
 use crate::error::TrialError;
 use crate::model::{Provenance, Trial};
@@ -186,7 +187,13 @@ fn read_values(
                 });
             }
             frames_pa.push(if inside {
-                (value * pa_per_unit) as f32
+                stored_pa(value * pa_per_unit).ok_or_else(|| TrialError::PressureOutOfRange {
+                    file: file.to_owned(),
+                    line: 0,
+                    frame: frame + 1,
+                    cell,
+                    text: format!("{value:e}"),
+                })?
             } else {
                 0.0
             });

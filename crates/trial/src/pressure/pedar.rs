@@ -11,7 +11,7 @@ use super::geometry::{AnteriorDirection, GridPlacement, SensorLayout};
 use super::text::{
     check_header_size, check_size, numbered_lines, reserve_bound, ClockError, FrameClock,
 };
-use super::units::PressureUnit;
+use super::units::{stored_pa, PressureUnit};
 use super::{ImportOptions, MeasuredPressure};
 use crate::error::TrialError;
 use crate::model::{Provenance, Side, Trial};
@@ -179,6 +179,7 @@ fn read_sensors<'a>(
     header: &PedarHeader,
     out: &mut PedarFrames,
     bad_number: impl Fn(usize, &str) -> TrialError,
+    out_of_range: impl Fn(usize, &str) -> TrialError,
 ) -> Result<usize, TrialError> {
     let (sensors, pa_per_unit) = (header.sensors(), header.unit.pa_per_unit());
     let mut cells = 0;
@@ -197,7 +198,7 @@ fn read_sensors<'a>(
         } else {
             &mut out.right
         };
-        target.push((value * pa_per_unit) as f32);
+        target.push(stored_pa(value * pa_per_unit).ok_or_else(|| out_of_range(cells, text))?);
     }
     Ok(cells)
 }
@@ -243,6 +244,13 @@ fn read_frames<'a>(
             text: text.to_owned(),
             hint: "",
         };
+        let out_of_range = |cell: usize, text: &str| TrialError::PressureOutOfRange {
+            file: file.to_owned(),
+            line: line_number,
+            frame: frames,
+            cell,
+            text: text.to_owned(),
+        };
         match clock.tick(frames - 1, time_text) {
             Ok(_) => {}
             Err(ClockError::NotANumber) => return Err(bad_number(0, time_text)),
@@ -254,7 +262,7 @@ fn read_frames<'a>(
                 })
             }
         }
-        let cells = read_sensors(fields, header, &mut out, bad_number)?;
+        let cells = read_sensors(fields, header, &mut out, bad_number, out_of_range)?;
         if cells != sensors {
             return Err(TrialError::FrameCellCount {
                 file: file.to_owned(),

@@ -94,6 +94,13 @@ impl PressureUnit {
     }
 }
 
+/// A pressure in Pa as a recording stores it (f32), or `None` beyond f32's range (about
+/// 3.4e38 Pa): no sensor reads near that, so such a number is corrupt.
+pub(crate) fn stored_pa(pa: f64) -> Option<f32> {
+    let stored = pa as f32;
+    stored.is_finite().then_some(stored)
+}
+
 /// Spellings of length units accepted in headers.
 pub(crate) const LENGTH_UNITS_ACCEPTED: &str = "mm, cm, m, in (e.g. `5.08 mm`)";
 /// Spellings of area units accepted in headers.

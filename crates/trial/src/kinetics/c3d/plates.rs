@@ -191,11 +191,31 @@ pub(super) fn force_plates(
             offsets: &offsets,
             factors: &factors,
         };
-        plates.push(compute(
-            plate, kind, &channels, origin_m, &frame, corners_m, analog,
-        ));
+        let computed = compute(plate, kind, &channels, origin_m, &frame, corners_m, analog);
+        plates.push(finite_forces(computed, params)?);
     }
     Ok(plates)
+}
+
+/// `plate` when every force sample is finite; a plate channel's analog value that is not a
+/// number (a float C3D) or a scale that overflows it makes the file unusable.
+fn finite_forces(plate: ForcePlate, params: &Params) -> Result<ForcePlate, KineticsError> {
+    let Some(sample) = plate
+        .force_n
+        .iter()
+        .position(|force| force.iter().any(|v| !v.is_finite()))
+    else {
+        return Ok(plate);
+    };
+    Err(KineticsError::BadC3d {
+        file: params.file.clone(),
+        location: format!("analog sample {} of {}", sample + 1, plate.name),
+        detail: format!(
+            "the force is {:?} N, not finite; the plate's channels (FORCE_PLATFORM:CHANNEL) hold a value \
+             that is not a number, or ANALOG:SCALE and ANALOG:GEN_SCALE overflow it; export the file again",
+            plate.force_n[sample]
+        ),
+    })
 }
 
 /// The 0-based analog columns of plate `plate`'s first `needed` of `per_plate` channels.

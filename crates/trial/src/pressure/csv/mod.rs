@@ -26,7 +26,7 @@ use super::geometry::{AnteriorDirection, GridPlacement, SensorLayout};
 use super::text::{
     check_header_size, check_size, numbered_lines, reserve_bound, ClockError, FrameClock, HeaderMap,
 };
-use super::units::PressureUnit;
+use super::units::{stored_pa, PressureUnit};
 use super::{ImportOptions, MeasuredPressure};
 use crate::error::TrialError;
 use crate::model::{Provenance, Trial};
@@ -251,9 +251,18 @@ fn read_cells<'a>(
         } else {
             super::check_mask_unchanged(&frames.mask, cell, inside, file, line_number, frame)?;
         }
-        frames
-            .frames_pa
-            .push(if inside { number as f32 } else { 0.0 });
+        let pa = if inside {
+            stored_pa(number).ok_or_else(|| TrialError::PressureOutOfRange {
+                file: file.to_owned(),
+                line: line_number,
+                frame,
+                cell,
+                text: text.to_owned(),
+            })?
+        } else {
+            0.0
+        };
+        frames.frames_pa.push(pa);
     }
     if got != cells {
         return Err(TrialError::FrameCellCount {
