@@ -10,6 +10,9 @@ cd "$STANCELAB_ROOT"
 WASM_PACK_VERSION=0.15.1
 WASM_BINDGEN_VERSION=0.2.130
 NODE_MAJOR_MIN=20
+# scripts/fuzz.sh: libFuzzer needs nightly's -Z sanitizer flags; the main build stays on stable.
+FUZZ_TOOLCHAIN=nightly
+CARGO_FUZZ_VERSION=0.13.2
 CHROMIUM="${STANCELAB_CHROMIUM:-/usr/bin/chromium}"
 # The Python companion's venv (scripts/setup.sh --browser makes it; kept out of the work tree).
 COMPANION_VENV="${STANCELAB_COMPANION_VENV:-$HOME/.cache/stancelab/companion-venv}"
@@ -32,5 +35,17 @@ as_root() {
     sudo "$@"
   else
     die "need root for: $* (run as root or install sudo)"
+  fi
+}
+
+# Installs a pinned cargo binary. --locked first (the versions its authors tested); if that
+# lock file no longer resolves against the registry (wasm-bindgen-cli 0.2.130 pins a
+# webpki-roots release the index lacks), retry with freshly resolved dependencies.
+cargo_install_pinned() {
+  local crate=$1 version=$2 minutes=$3
+  log "installing $crate $version with cargo (about $minutes min, once per machine)"
+  if ! cargo install "$crate" --version "$version" --locked; then
+    log "$crate $version: its lock file does not resolve here; retrying without --locked"
+    cargo install "$crate" --version "$version"
   fi
 }

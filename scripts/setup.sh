@@ -35,17 +35,6 @@ if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
   [ "$check_only" = 1 ] || { log "adding the wasm32-unknown-unknown target"; rustup target add wasm32-unknown-unknown; }
 fi
 
-# Installs a pinned cargo binary. --locked first (the versions its authors tested); if that
-# lock file no longer resolves against the registry (wasm-bindgen-cli 0.2.130 pins a
-# webpki-roots release the index lacks), retry with freshly resolved dependencies.
-cargo_install_pinned() {
-  local crate=$1 version=$2 minutes=$3
-  log "installing $crate $version with cargo (about $minutes min, once per machine)"
-  if ! cargo install "$crate" --version "$version" --locked; then
-    log "$crate $version: its lock file does not resolve here; retrying without --locked"
-    cargo install "$crate" --version "$version"
-  fi
-}
 if ! wasm-pack --version 2>/dev/null | grep -qF "$WASM_PACK_VERSION"; then
   missing+=("wasm-pack $WASM_PACK_VERSION")
   [ "$check_only" = 1 ] || cargo_install_pinned wasm-pack "$WASM_PACK_VERSION" 2

@@ -72,7 +72,11 @@ stage_test_foreign() {
   "$COMPANION_VENV/bin/python" -m unittest discover -s tests/peer/real_stances -p 'test_*.py'
 }
 
-STAGES=(fmt clippy doc check-wasm32 test-native test-wasm build-wasm check-js test-node test-browser test-companion test-foreign)
+# Every reader of untrusted bytes under libFuzzer (nightly and cargo-fuzz, installed by
+# scripts/fuzz.sh when missing), 30 s per target.
+stage_fuzz() { ./scripts/fuzz.sh --seconds 30; }
+
+STAGES=(fmt clippy doc check-wasm32 test-native test-wasm build-wasm check-js test-node test-browser test-companion test-foreign fuzz)
 
 if [ "${1:-}" = --list ]; then
   printf '%s\n' "${STAGES[@]}"
