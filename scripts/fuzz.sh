@@ -13,8 +13,8 @@
 # Seeds come from the real recordings in ../shared/data/real (copied at run time, never
 # committed), the examples, the test fixtures and a few small files written below; the corpus
 # grows in fuzz/corpus/TARGET and findings land in fuzz/artifacts/TARGET (both gitignored).
-# Reproduce one: cargo +nightly fuzz run -a TARGET fuzz/artifacts/TARGET/crash-...;
-# shrink it: cargo +nightly fuzz tmin -a TARGET FILE.
+# Reproduce one: cargo +$FUZZ_TOOLCHAIN fuzz run -a TARGET fuzz/artifacts/TARGET/crash-...;
+# shrink it: cargo +$FUZZ_TOOLCHAIN fuzz tmin -a TARGET FILE (FUZZ_TOOLCHAIN: scripts/lib.sh).
 set -euo pipefail
 source "$(dirname "$0")/lib.sh"
 
@@ -176,10 +176,22 @@ done
 # Limits: a reader that allocates without bound fails at 2 GiB, one that loops at 10 s.
 RSS_LIMIT_MB=2048
 TIMEOUT_S=10
+# Inputs up to 128 KiB (longer seeds are cut there): a 1.8 MB pedar export mutates at a few
+# runs a second, its 3-frame cut at thousands. C3D files and bundles are only valid whole.
+max_len_of() {
+  case "$1" in
+    kinetics_c3d | bundle) echo 0 ;; # 0: the longest seed
+    *) echo 131072 ;;
+  esac
+}
 log "building ${#targets[@]} fuzz targets ($FUZZ_TOOLCHAIN, address sanitizer, debug assertions)"
-for target in "${targets[@]}"; do
-  cargo "+$FUZZ_TOOLCHAIN" fuzz build --debug-assertions "$target"
-done
+if [ "${#targets[@]}" = "$(all_targets | wc -l)" ]; then
+  cargo "+$FUZZ_TOOLCHAIN" fuzz build --debug-assertions # all at once: links in parallel
+else
+  for target in "${targets[@]}"; do
+    cargo "+$FUZZ_TOOLCHAIN" fuzz build --debug-assertions "$target"
+  done
+fi
 
 results=()
 failed=0
@@ -193,7 +205,8 @@ for target in "${targets[@]}"; do
   status=0
   cargo "+$FUZZ_TOOLCHAIN" fuzz run --debug-assertions "$target" -- \
     -max_total_time="$seconds" -rss_limit_mb="$RSS_LIMIT_MB" -malloc_limit_mb="$RSS_LIMIT_MB" \
-    -timeout="$TIMEOUT_S" -print_final_stats=1 >"$output" 2>&1 || status=$?
+    -timeout="$TIMEOUT_S" -max_len="$(max_len_of "$target")" -print_final_stats=1 >"$output" 2>&1 \
+    || status=$?
   executions=$(sed -n 's/^stat::number_of_executed_units: *//p' "$output" | tail -1)
   corpus=$(find "fuzz/corpus/$target" -type f | wc -l)
   crashes=$(($(find "$artifacts" -type f | wc -l) - before))

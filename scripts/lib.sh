@@ -11,7 +11,8 @@ WASM_PACK_VERSION=0.15.1
 WASM_BINDGEN_VERSION=0.2.130
 NODE_MAJOR_MIN=20
 # scripts/fuzz.sh: libFuzzer needs nightly's -Z sanitizer flags; the main build stays on stable.
-FUZZ_TOOLCHAIN=nightly
+# A dated nightly, so that a nightly regression cannot fail the fuzz stage overnight.
+FUZZ_TOOLCHAIN=nightly-2026-05-20
 CARGO_FUZZ_VERSION=0.13.2
 CHROMIUM="${STANCELAB_CHROMIUM:-/usr/bin/chromium}"
 # The Python companion's venv (scripts/setup.sh --browser makes it; kept out of the work tree).

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole check, as CI runs it: installs what is missing, then lints, documents, tests
-# natively, tests as wasm in Node, builds pkg/, type-checks and tests the JavaScript, and
-# runs the viewer in headless Chromium. Stops at the first failing stage.
+# natively, tests as wasm in Node, builds pkg/, type-checks and tests the JavaScript, runs
+# the viewer in headless Chromium, and fuzzes every file reader for 30 s each. Stops at the
+# first failing stage.
 #
 #   ./scripts/test.sh                 every stage
 #   ./scripts/test.sh clippy test-node    only these stages (setup always runs first)
