@@ -110,7 +110,7 @@ pub enum TrialError {
         line: usize,
         /// Frame number (1-based).
         frame: usize,
-        /// Cell or sensor (0-based).
+        /// Grid cell (0-based), or pedar sensor number (1-based).
         cell: usize,
         /// The number as the file gives it.
         text: String,
