@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole check, as CI runs it: installs what is missing, then lints, documents, tests
-# natively, tests as wasm in Node, builds pkg/, type-checks and tests the JavaScript, and
-# runs the viewer in headless Chromium. Stops at the first failing stage.
+# natively, tests as wasm in Node, builds pkg/, type-checks and tests the JavaScript, runs
+# the viewer in headless Chromium, and fuzzes every file reader for 30 s each. Stops at the
+# first failing stage.
 #
 #   ./scripts/test.sh                 every stage
 #   ./scripts/test.sh clippy test-node    only these stages (setup always runs first)
@@ -72,7 +73,11 @@ stage_test_foreign() {
   "$COMPANION_VENV/bin/python" -m unittest discover -s tests/peer/real_stances -p 'test_*.py'
 }
 
-STAGES=(fmt clippy doc check-wasm32 test-native test-wasm build-wasm check-js test-node test-browser test-companion test-foreign)
+# Every reader of untrusted bytes under libFuzzer (nightly and cargo-fuzz, installed by
+# scripts/fuzz.sh when missing), 30 s per target.
+stage_fuzz() { ./scripts/fuzz.sh --seconds 30; }
+
+STAGES=(fmt clippy doc check-wasm32 test-native test-wasm build-wasm check-js test-node test-browser test-companion test-foreign fuzz)
 
 if [ "${1:-}" = --list ]; then
   printf '%s\n' "${STAGES[@]}"
