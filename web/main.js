@@ -157,9 +157,13 @@ class Viewer {
     byId('trial-registration').textContent = next.registration;
     const stance = element('stance', HTMLSelectElement);
     stance.replaceChildren(
-      ...next.stances.map(
-        (s, i) => new Option(`${i + 1}: ${(s.start_s * 1e3).toFixed(0)}–${(s.end_s * 1e3).toFixed(0)} ms${s.complete ? '' : ' (incomplete)'}`, String(i)),
-      ),
+      ...next.stances.map((s, i) => {
+        // The trial's footprints (one per stance of each foot) say which foot; the stances when
+        // the module's summary has none.
+        const foot = next.info?.footprints?.[i];
+        const side = foot ? `${foot.side}${foot.shared_plate ? ' (plate shared)' : ''}, ` : '';
+        return new Option(`${i + 1}: ${side}${(s.start_s * 1e3).toFixed(0)}–${(s.end_s * 1e3).toFixed(0)} ms${s.complete ? '' : ' (incomplete)'}`, String(i));
+      }),
     );
     stance.value = String(next.stanceIndex);
     element('drive', HTMLSelectElement).value = next.options.drive ?? '';

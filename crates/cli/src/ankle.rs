@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Args, ValueEnum};
 use serde_json::{json, Value};
 use stancelab_ankle::sensitivity::{sensitivity, SensitivityGrid};
@@ -58,7 +58,7 @@ pub struct AnkleArgs {
 }
 
 fn read_curve(path: &PathBuf) -> Result<Vec<StancePoint>> {
-    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let bytes = crate::io::read_bytes(path)?;
     let name = path.display().to_string();
     let is_sto = path
         .extension()
@@ -93,9 +93,7 @@ pub fn run(args: &AnkleArgs) -> Result<Value> {
     };
     let (geometry, bones) = match (&args.talus, &args.tibia) {
         (Some(talus), Some(tibia)) => {
-            let read = |p: &PathBuf| {
-                std::fs::read(p).with_context(|| format!("cannot read {}", p.display()))
-            };
+            let read = |p: &PathBuf| crate::io::read_bytes(p);
             let (t, b) = (read(talus)?, read(tibia)?);
             let (tn, bn) = (talus.display().to_string(), tibia.display().to_string());
             let (g, report) =

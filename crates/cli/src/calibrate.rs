@@ -18,7 +18,8 @@ use crate::io;
 pub struct FitArgs {
     /// The measured trial (.stlb bundle, or any file `stancelab import` reads).
     pub trial: PathBuf,
-    /// Which detected stance (0-based); default: the first complete one.
+    /// Which footprint (0-based, as `stancelab info` lists `footprints`: one per stance of each
+    /// foot on the plate); default: the first complete one.
     #[arg(long)]
     pub stance: Option<usize>,
     /// Start model as JSON (a `ModelConfig`, e.g. a diagnosis's `final_model`); default: the

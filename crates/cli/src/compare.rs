@@ -48,7 +48,8 @@ pub struct CompareArgs {
     pub trial: PathBuf,
     #[command(flatten)]
     pub model: ModelArgs,
-    /// Which detected stance to compare (0-based); default: the first complete one.
+    /// Which footprint to compare (0-based, as `stancelab info` lists `footprints`: one per
+    /// stance of each foot on the plate); default: the first complete one.
     #[arg(long)]
     pub stance: Option<usize>,
     /// Where the loads come from; default: the force plate when it covers the stance over the
@@ -127,6 +128,7 @@ pub fn run(args: &CompareArgs) -> Result<serde_json::Value> {
     let options = PrepareOptions {
         stance: args.stance,
         drive: args.drive.map(DriveArg::drive),
+        ..PrepareOptions::default()
     };
     let out = compare_trial(&trial, &args.trial, &args.model, &options)?;
     Ok(serde_json::to_value(out)?)

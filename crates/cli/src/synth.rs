@@ -7,7 +7,8 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde::Serialize;
 use stancelab_synth::{
-    generate_cohort, synthesize_hidden, truth_json, CohortOptions, HiddenEffects, TruthModel,
+    generate_cohort, lengthen_recording, synthesize_hidden, truth_json, two_step_walkway,
+    CohortOptions, HiddenEffects, TruthModel,
 };
 use stancelab_trial::write_bundle;
 
@@ -46,6 +47,16 @@ pub struct SynthArgs {
     /// Simulated frames per stance (default: the cohort's 150); fewer is faster.
     #[arg(long)]
     pub frames: Option<usize>,
+    /// Pressure frames of the written recording: the stance in the middle, unloaded frames
+    /// before and after it (a long recording of one stance).
+    #[arg(long, conflicts_with = "cohort")]
+    pub recording_frames: Option<usize>,
+    /// Write a walkway plate with two footprints instead: the model's foot as the right foot
+    /// and its mirror as the left, 0.18 m to the left and 0.3 m ahead, landing at 60 % of the
+    /// right's stance; neither the trial nor the subject says which foot. The truth is the
+    /// right foot's.
+    #[arg(long, conflicts_with_all = ["cohort", "recording_frames"])]
+    pub walkway: bool,
 }
 
 #[derive(Serialize)]
@@ -90,21 +101,48 @@ pub fn run(args: &SynthArgs) -> Result<serde_json::Value> {
     if let Some(frames) = args.frames {
         model.walking.frames = frames;
     }
-    Ok(serde_json::to_value(write_one(
-        &model, &hidden, args.seed, out, truth_path,
-    )?)?)
+    let layout = if args.walkway {
+        Layout::Walkway
+    } else {
+        args.recording_frames.map_or(Layout::Stance, Layout::Long)
+    };
+    let written = write_one(&model, &hidden, args.seed, (out, truth_path), layout)?;
+    Ok(serde_json::to_value(written)?)
+}
+
+/// How the synthetic stance is recorded.
+#[derive(Clone, Copy, Debug)]
+enum Layout {
+    /// The stance alone.
+    Stance,
+    /// The stance in the middle of this many frames.
+    Long(usize),
+    /// Two footprints, right and left, on one plate.
+    Walkway,
 }
 
 fn write_one(
     model: &TruthModel,
     hidden: &HiddenEffects,
     seed: u64,
-    out: &std::path::Path,
-    truth_path: &std::path::Path,
+    (out, truth_path): (&std::path::Path, &std::path::Path),
+    layout: Layout,
 ) -> Result<TrialOut> {
-    let synthesis = synthesize_hidden(model, hidden, seed)
-        .with_context(|| format!("synthesising subject {}", model.subject.id))?;
-    let (trial, truth) = (synthesis.trial, synthesis.truth);
+    let (mut trial, truth) = match layout {
+        Layout::Walkway => two_step_walkway(model, hidden, seed),
+        _ => synthesize_hidden(model, hidden, seed).map(|s| (s.trial, s.truth)),
+    }
+    .with_context(|| format!("synthesising subject {}", model.subject.id))?;
+    match layout {
+        Layout::Stance => {}
+        Layout::Long(frames) => {
+            let stance = trial.pressure.first().map_or(0, |p| p.frame_count());
+            let before = frames.saturating_sub(stance) / 2;
+            trial = lengthen_recording(&trial, before, frames)
+                .with_context(|| format!("--recording-frames {frames}"))?;
+        }
+        Layout::Walkway => {}
+    }
     let bytes = write_bundle(&trial).with_context(|| format!("writing {}", out.display()))?;
     io::write_bytes(out, &bytes)?;
     io::write_bytes(truth_path, truth_json(&truth).as_bytes())?;
@@ -137,8 +175,11 @@ fn cohort(args: &SynthArgs, dir: &std::path::Path) -> Result<serde_json::Value> 
             &member.model,
             &HiddenEffects::default(),
             member.seed,
-            &dir.join(format!("{stem}.stlb")),
-            &truth_dir.join(format!("{stem}.json")),
+            (
+                &dir.join(format!("{stem}.stlb")),
+                &truth_dir.join(format!("{stem}.json")),
+            ),
+            Layout::Stance,
         )?);
     }
     Ok(serde_json::to_value(CohortOut {

@@ -4,7 +4,9 @@
 //! The steps, each its own module:
 //! 1. Stance: [`detect_stances`] finds stance intervals in a vertical force series (hysteresis threshold,
 //!    minimum duration); [`detect_instants`] names IC (1 % of stance), LR (hindfoot force peak), MS (lowest
-//!    foot markers, or the force valley without markers) and PO (forefoot force peak).
+//!    foot markers, or the force valley without markers) and PO (forefoot force peak);
+//!    [`find_footprints`] splits each stance in space when the plate held several feet (a walkway's
+//!    left and right steps) and gives each foot its cells and its own stance.
 //! 2. Registration: a [`FootFrame`] (origin at the projected calcaneus, anterior towards the middle of the
 //!    metatarsal heads; Figure 3b) from markers, or from the footprint ([`register_from_footprint`]);
 //!    when a recording does not say which foot, [`side_evidence`] reads it from the footprint's arch,
@@ -28,6 +30,7 @@
 
 mod error;
 mod foot_frame;
+mod footprints;
 mod instants;
 mod maps;
 mod markers;
@@ -42,6 +45,10 @@ mod study;
 
 pub use error::CompareError;
 pub use foot_frame::{FootDimensions, FootFrame};
+pub use footprints::{
+    find_footprints, loaded_extent, Footprint, FootprintRegion, LOADED_FRACTION, MAX_FOOT_SPAN_M,
+    MIN_FOOT_WEIGHT_FRACTION, PATCH_GAP_M, REGION_MARGIN_M,
+};
 pub use instants::{
     detect_instants, Instant, InstantInputs, MidstanceMethod, PeakMethod, StanceInstants,
     MIN_INSTANT_GAP_FRACTION,

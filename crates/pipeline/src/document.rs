@@ -69,11 +69,14 @@ pub struct ComparisonDocument {
     pub registration: Registration,
     /// Why markers or a plate present in the trial were not used.
     pub notes: Vec<String>,
-    /// Every stance found in the measured total load.
+    /// Every footprint's stance (one per stance of each foot), frames of the recording.
     pub stances: Vec<StanceInterval>,
     /// Index of the compared one.
     pub stance_index: usize,
-    /// Its instants (frames of the measured series).
+    /// The recording frame of the compared frames' frame 0: the compared frames are the
+    /// stance and a few either side, and `instants` and the comparison count from here.
+    pub first_frame: usize,
+    /// Its instants (frames of the compared frames).
     pub instants: StanceInstants,
     /// The comparison.
     pub comparison: StanceComparison,
@@ -98,6 +101,7 @@ impl ComparisonDocument {
             notes: prepared.notes().to_vec(),
             stances: prepared.stances().to_vec(),
             stance_index: prepared.stance_index(),
+            first_frame: prepared.first_frame(),
             instants: *prepared.instants(),
             comparison,
         }

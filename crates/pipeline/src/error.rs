@@ -65,9 +65,21 @@ pub enum PipelineError {
         /// Stances found (all partial).
         found: usize,
     },
+    /// A footprint whose prepared frames hold more values than the host allows.
+    #[error("the stance and its margin span {frames} frames of {cells} cells, more than the {limit} values ({max_frames} frames of this grid) that can be prepared here; choose a stance that ends sooner or compare this one with the native stancelab CLI")]
+    TooLarge {
+        /// Prepared frames the stance needs.
+        frames: usize,
+        /// Cells per frame.
+        cells: usize,
+        /// The limit on frames x cells.
+        limit: usize,
+        /// The most frames of this grid within the limit.
+        max_frames: usize,
+    },
     /// A stance index past the stances found.
     #[error(
-        "stance {requested} was asked for but {found} stances were found (indices are 0-based)"
+        "stance {requested} was asked for but {found} stances were found (one per footprint, indices 0-based)"
     )]
     StanceIndex {
         /// The requested index.

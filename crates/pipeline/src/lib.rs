@@ -14,6 +14,7 @@ mod catalogue;
 mod document;
 mod effects;
 mod error;
+mod footprints;
 mod markers;
 mod model;
 mod prepare;
@@ -28,6 +29,7 @@ pub use effects::{
     ThicknessStiffness, ToeFlexion, NONLINEAR_REFERENCE_DEPTH_M,
 };
 pub use error::{Cause, PipelineError};
+pub use footprints::{footprint_summaries, FootprintSummary, SideSource};
 pub use model::{ModelConfig, DEFAULT_STIFFNESS_PA_PER_M};
 pub use prepare::{prepare, Drive, PrepareOptions, PreparedTrial, Registration};
 pub use rasterise::rasterise_stance;

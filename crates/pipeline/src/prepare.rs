@@ -7,7 +7,8 @@
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use stancelab_compare::{
-    FootDimensions, FootFrame, MapSeries, RegionMasks, SideEvidence, StanceInstants, StanceInterval,
+    CompareError, FootDimensions, FootFrame, Footprint, MapSeries, RegionMasks, SideEvidence,
+    StanceInstants, StanceInterval,
 };
 use stancelab_core::geometry::{ContactElements, Side, SoleMesh};
 use stancelab_core::raster::SensorGrid;
@@ -21,11 +22,17 @@ use crate::steps::{self, DriveInputs, Recording, StartPoses};
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PrepareOptions {
-    /// Which detected stance to use (0-based); `None`: the first complete one.
+    /// Which footprint to use (0-based, in the order of [`PreparedTrial::footprints`]: one per
+    /// stance of each foot); `None`: the first complete one.
     pub stance: Option<usize>,
     /// Where the loads come from; `None`: the first force plate when it covers the stance over
     /// the grid, else the maps.
     pub drive: Option<Drive>,
+    /// The most values (prepared frames x cells) to prepare; a footprint whose frames hold
+    /// more is refused before its maps are allocated ([`PipelineError::TooLarge`]). `None`: no
+    /// limit. Set by hosts with a memory bound (the wasm module); not read from JSON.
+    #[serde(skip)]
+    pub max_prepared_values: Option<usize>,
 }
 
 /// Where the simulation's loads come from.
@@ -51,6 +58,12 @@ pub enum Registration {
 /// A trial ready to simulate and compare. Grid quantities are in the measured recording's grid
 /// frame (see [`MapSeries`]), loads and poses in the lab.
 ///
+/// It holds only the chosen footprint's frames: its stance and a few frames either side,
+/// recording frames `first_frame()..` (the measured maps, their times, the loads, the stance
+/// and the instants count frames from there), and on a plate that held other feet the other
+/// feet's cells are 0 Pa. Only [`PreparedTrial::footprints`] and [`PreparedTrial::stances`]
+/// count frames of the whole recording.
+///
 /// Made by [`prepare`]; the sole changes only through [`PreparedTrial::with_sole`], which keeps
 /// the contact elements and the loads' start poses in step with it.
 #[derive(Clone, Debug)]
@@ -59,7 +72,9 @@ pub struct PreparedTrial {
     grid: SensorGrid,
     side: Side,
     side_evidence: Option<SideEvidence>,
+    footprints: Vec<Footprint>,
     stances: Vec<StanceInterval>,
+    first_frame: usize,
     stance_index: usize,
     stance: StanceInterval,
     instants: StanceInstants,
@@ -77,7 +92,7 @@ pub struct PreparedTrial {
 }
 
 impl PreparedTrial {
-    /// The measured maps.
+    /// The measured maps of the prepared frames (see [`PreparedTrial::first_frame`]).
     #[must_use]
     pub fn measured(&self) -> &MapSeries {
         &self.measured
@@ -99,17 +114,29 @@ impl PreparedTrial {
     pub fn side_evidence(&self) -> Option<&SideEvidence> {
         self.side_evidence.as_ref()
     }
-    /// Every stance found in the measured total load.
+    /// Every footprint of the recording (frames of the whole recording), in order of their
+    /// first frame: one per stance of one foot, with its cells when the plate held other feet.
+    #[must_use]
+    pub fn footprints(&self) -> &[Footprint] {
+        &self.footprints
+    }
+    /// The stance of every footprint, frames of the whole recording.
     #[must_use]
     pub fn stances(&self) -> &[StanceInterval] {
         &self.stances
     }
-    /// Index of the stance used.
+    /// Index of the footprint used.
     #[must_use]
     pub fn stance_index(&self) -> usize {
         self.stance_index
     }
-    /// The stance used.
+    /// The recording frame of the prepared frame 0.
+    #[must_use]
+    pub fn first_frame(&self) -> usize {
+        self.first_frame
+    }
+    /// The stance used, in prepared frames (recording frames minus
+    /// [`PreparedTrial::first_frame`]).
     #[must_use]
     pub fn stance(&self) -> &StanceInterval {
         &self.stance
@@ -150,7 +177,7 @@ impl PreparedTrial {
     pub fn loads(&self) -> &[LoadFrame] {
         &self.loads
     }
-    /// The measured frame times, s.
+    /// The prepared frames' times, s.
     #[must_use]
     pub fn times_s(&self) -> &[f64] {
         &self.times_s
@@ -219,34 +246,51 @@ fn sensor_grid(maps: &MapSeries, rec: &MeasuredPressure) -> SensorGrid {
 }
 
 /// Prepares the first pressure recording of `trial` (seed 000_fd93c816cbd773c1.txt sections
-/// 2.3-2.4) in six steps (`steps.rs`): the stance from the total load; the side; the
-/// foot frame from the foot markers when they lie over the grid (else from the footprint); the
-/// masks and a sole of the subject's size (else the footprint's); the loads from the first
-/// force plate when it covers the stance over the grid (else from the maps); the instants.
+/// 2.3-2.4) in six steps (`steps.rs`): the footprints from the per-frame total load and the
+/// chosen footprint's frames cut out (nothing per frame is allocated for the rest of the
+/// recording); the side; the foot frame from the foot markers when they lie over the grid (else
+/// from the footprint); the masks and a sole of the subject's size (else the footprint's); the
+/// loads from the first force plate when it covers the stance over the grid (else from the
+/// maps); the instants.
+///
+/// # Performance
+/// Work and memory beyond the recording itself grow with the footprint's frames, not the
+/// recording's: the whole recording is read twice in place (total load, the stances' peak
+/// images), and one f64 per frame is kept for the total load.
 ///
 /// # Errors
 /// [`PipelineError`] naming the step: no pressure, no (complete) stance, registration, masks,
 /// sole, or instants.
 pub fn prepare(trial: &Trial, options: &PrepareOptions) -> Result<PreparedTrial, PipelineError> {
-    let rec = trial.pressure.first().ok_or(PipelineError::NoPressure)?;
-    let measured = MapSeries::from_measured(rec).at("pressure recording 0")?;
+    let full = trial.pressure.first().ok_or(PipelineError::NoPressure)?;
+    if full.layout.grid_m().is_none() {
+        return Err(CompareError::NotAGrid).at("pressure recording 0");
+    }
+    let (footprints, stance_index) = steps::footprint(full, options)?;
+    let footprint = &footprints[stance_index];
+    let window = steps::window(&footprint.stance, full.frame_count());
+    steps::check_window_size(&window, full.cells(), options.max_prepared_values)?;
+    let first_frame = window.start;
+    let keep = footprint.region.as_ref().map(|r| r.cells.as_slice());
+    let rec = full.window(window, keep).at("pressure recording 0")?;
+    let measured = MapSeries::from_measured(&rec).at("pressure recording 0")?;
     let total = rec.total_force_series_n().at("total load")?;
-    let (stances, stance_index) = steps::stance(&measured, &total, options)?;
-    let stance = stances[stance_index];
+    let stance = steps::in_window(&footprint.stance, first_frame);
+    let several_feet = footprint.region.is_some();
     let times_s: Vec<f64> = (0..measured.frame_count())
         .map(|f| measured.time_s(f))
         .collect();
     let mid_t = 0.5 * (stance.start_s + stance.end_s);
     let recording = Recording {
-        rec,
+        rec: &rec,
         measured: &measured,
     };
     let mut notes = Vec::new();
-    let (side, side_evidence) = steps::side(trial, &recording, &stance, &mut notes);
+    let (side, side_evidence) = steps::side(trial, &recording, &stance, several_feet, &mut notes);
     let markers = steps::markers_over_grid(trial, side, &recording, mid_t, &mut notes);
     let registered = steps::registration(trial, &recording, &stance, side, markers, mid_t)?;
     let (masks, sole, elements) = steps::masks_and_sole(&measured, side, &registered)?;
-    let start_poses = StartPoses::new(markers, rec, &registered.frame);
+    let start_poses = StartPoses::new(markers, &rec, &registered.frame);
     let drive_inputs = DriveInputs {
         recording: &recording,
         stance: &stance,
@@ -254,15 +298,19 @@ pub fn prepare(trial: &Trial, options: &PrepareOptions) -> Result<PreparedTrial,
         times_s: &times_s,
         poses: &start_poses,
         sole: &sole,
+        several_feet,
     };
     let (loads, drive) = steps::drive_and_loads(trial, &drive_inputs, options, &mut notes)?;
     let instants = steps::instants(&measured, &masks, markers, &times_s, &stance)?;
+    let stances = footprints.iter().map(|f| f.stance).collect();
     Ok(PreparedTrial {
-        grid: sensor_grid(&measured, rec),
+        grid: sensor_grid(&measured, &rec),
         measured,
         side,
         side_evidence,
+        footprints,
         stances,
+        first_frame,
         stance_index,
         stance,
         instants,

@@ -4,10 +4,10 @@
 
 use glam::{DQuat, DVec2, DVec3};
 use stancelab_compare::{
-    area_force_series_n, detect_instants, detect_stances, foot_frame_from_markers,
+    area_force_series_n, detect_instants, find_footprints, foot_frame_from_markers,
     foot_marker_height_m, lab_to_grid_m, register_from_footprint, side_evidence, Area,
-    FloorLandmarks, FootDimensions, FootFrame, InstantInputs, MapSeries, RegionMasks, SideEvidence,
-    StanceInstants, StanceInterval, StanceThresholds, Subarea,
+    FloorLandmarks, FootDimensions, FootFrame, Footprint, InstantInputs, MapSeries, RegionMasks,
+    SideEvidence, StanceInstants, StanceInterval, StanceThresholds, Subarea,
 };
 use stancelab_core::geometry::{ContactElements, Side, SoleMesh, SoleParams};
 use stancelab_core::solve::LoadFrame;
@@ -39,45 +39,84 @@ impl Recording<'_> {
     }
 }
 
-/// Step 1: every stance in the measured total load `total_n` and the index of the one to use
-/// (the requested one, else the first complete one).
-pub(crate) fn stance(
-    measured: &MapSeries,
-    total_n: &[f64],
+/// Frames prepared either side of the stance: enough for the frame-differencing estimates
+/// (the noise floor's cubic prediction from the frames either side) at the stance's ends.
+pub(crate) const WINDOW_MARGIN_FRAMES: usize = 3;
+
+/// Step 1: every footprint of the recording (`compare::find_footprints` on its per-frame
+/// total load: one per stance of one foot) and the index of the one to use (the requested one,
+/// else the first complete one).
+pub(crate) fn footprint(
+    full: &MeasuredPressure,
     options: &PrepareOptions,
-) -> Result<(Vec<StanceInterval>, usize), PipelineError> {
-    let stances = detect_stances(
-        total_n,
-        measured.rate_hz,
-        measured.start_time_s,
-        &StanceThresholds::default(),
-    )
-    .at("detecting stances")?;
+) -> Result<(Vec<Footprint>, usize), PipelineError> {
+    let total = full.total_force_series_n().at("total load")?;
+    let footprints =
+        find_footprints(full, &total, &StanceThresholds::default()).at("detecting stances")?;
     let index = match options.stance {
-        Some(k) if k < stances.len() => k,
+        Some(k) if k < footprints.len() => k,
         Some(k) => {
             return Err(PipelineError::StanceIndex {
                 requested: k,
-                found: stances.len(),
+                found: footprints.len(),
             })
         }
-        None => stances
-            .iter()
-            .position(|s| s.complete)
-            .ok_or(PipelineError::NoCompleteStance {
-                found: stances.len(),
-            })?,
+        None => footprints.iter().position(|f| f.stance.complete).ok_or(
+            PipelineError::NoCompleteStance {
+                found: footprints.len(),
+            },
+        )?,
     };
-    Ok((stances, index))
+    Ok((footprints, index))
+}
+
+/// The recording's frames prepared for `stance`: its frames and [`WINDOW_MARGIN_FRAMES`]
+/// either side, within the recording's `frames`.
+pub(crate) fn window(stance: &StanceInterval, frames: usize) -> std::ops::Range<usize> {
+    stance.first.saturating_sub(WINDOW_MARGIN_FRAMES)
+        ..(stance.end + WINDOW_MARGIN_FRAMES).min(frames)
+}
+
+/// Refuses a window of more than `limit` values (frames x `cells`), before anything of it is
+/// allocated.
+pub(crate) fn check_window_size(
+    window: &std::ops::Range<usize>,
+    cells: usize,
+    limit: Option<usize>,
+) -> Result<(), PipelineError> {
+    let frames = window.len();
+    match limit {
+        Some(limit) if frames.saturating_mul(cells) > limit => Err(PipelineError::TooLarge {
+            frames,
+            cells,
+            limit,
+            max_frames: limit / cells.max(1),
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// `stance` (frames of the recording) in frames of the window starting at recording frame
+/// `first_frame`.
+pub(crate) fn in_window(stance: &StanceInterval, first_frame: usize) -> StanceInterval {
+    StanceInterval {
+        first: stance.first - first_frame,
+        end: stance.end - first_frame,
+        ..*stance
+    }
 }
 
 /// Step 2: the side: the subject's or the recording's, else the majority of the footprint's
 /// cues (`compare::side_evidence`: the arch, an insole's toe box, the hallux), else right; the
 /// evidence is returned when the side was read from it, and a note says what each cue read.
+///
+/// On a plate that held several feet (`several_feet`) the side the trial declares is the
+/// subject's or the recording's, not each footprint's, so every footprint is read from its cues.
 pub(crate) fn side(
     trial: &Trial,
     recording: &Recording<'_>,
     stance: &StanceInterval,
+    several_feet: bool,
     notes: &mut Vec<String>,
 ) -> (Side, Option<SideEvidence>) {
     let declared = trial
@@ -85,7 +124,7 @@ pub(crate) fn side(
         .as_ref()
         .and_then(|s| s.side)
         .or(recording.rec.foot);
-    if let Some(s) = declared {
+    if let Some(s) = declared.filter(|_| !several_feet) {
         return (s, None);
     }
     match side_evidence(recording.measured, stance) {
@@ -294,6 +333,8 @@ pub(crate) struct DriveInputs<'a> {
     pub poses: &'a StartPoses,
     /// The sole the start poses are found on.
     pub sole: &'a SoleMesh,
+    /// Whether the plate held other feet during this footprint's stance.
+    pub several_feet: bool,
 }
 
 /// The trial's first force plate when it covers the stance and its centre of pressure lies
@@ -308,6 +349,13 @@ fn usable_plate<'a>(
         Some(Drive::Pressure) => None,
         _ => trial.force_plates.first(),
     };
+    if let Some(plate) = plate.filter(|_| inputs.several_feet) {
+        notes.push(format!(
+            "force plate `{}` measures every foot on the pressure plate together: driven by this footprint's pressure maps",
+            plate.name
+        ));
+        return None;
+    }
     let (stance, measured) = (inputs.stance, inputs.recording.measured);
     let mid_t = 0.5 * (stance.start_s + stance.end_s);
     plate.filter(|plate| {
@@ -358,11 +406,18 @@ pub(crate) fn drive_and_loads(
                 v.is_finite().then_some(v)
             })
             .collect();
+        // The plate's samples over the prepared frames, and one either side.
+        let slack = 1.0 / plate.rate_hz;
+        let span = match (inputs.times_s.first(), inputs.times_s.last()) {
+            (Some(&a), Some(&b)) => (a - slack)..=(b + slack),
+            _ => f64::NEG_INFINITY..=f64::INFINITY,
+        };
         let loads = plate
             .force_n
             .iter()
             .zip(fill_cops(&cops))
             .enumerate()
+            .filter(|(i, _)| span.contains(&plate.time_s(*i)))
             .map(|(i, (f, cop))| {
                 let t = plate.time_s(i);
                 load_frame(t, f[2], cop, start_at(t))

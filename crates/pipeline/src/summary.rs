@@ -12,6 +12,8 @@ use stancelab_trial::kinetics::{FootMarkers, ForcePlate, Markers};
 use stancelab_trial::{FileKind, MeasuredPressure, Side, StanceEvents, Subject, Trial};
 use thiserror::Error;
 
+use crate::footprints::{footprint_summaries, FootprintSummary};
+
 /// Why a detailed summary could not be made.
 #[derive(Clone, Debug, Error)]
 pub enum SummaryError {
@@ -46,6 +48,9 @@ pub struct TrialSummary {
     pub markers: Option<MarkerSummary>,
     /// The subject, when the file says.
     pub subject: Option<Subject>,
+    /// The footprints of the first pressure recording ([`crate::footprint_summaries`]): one
+    /// per stance of each foot, with its side and plate region, in `--stance` order.
+    pub footprints: Vec<FootprintSummary>,
     /// Detailed only: the trial's stance events.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub events: Option<Vec<StanceEvents>>,
@@ -341,6 +346,7 @@ impl TrialSummary {
             force_plates,
             markers,
             subject: trial.subject.clone(),
+            footprints: footprint_summaries(trial),
             events: None,
             stances: None,
             total_force_n: None,

@@ -36,6 +36,7 @@
 pub mod cohort;
 pub mod error;
 mod record;
+mod recording;
 pub mod rng;
 pub mod sensor;
 pub mod subarea;
@@ -47,6 +48,10 @@ pub use cohort::{
     DIABETIC_PEAKS, HEALTHY_FOOT, HEALTHY_PEAKS,
 };
 pub use error::SynthError;
+pub use recording::{
+    lengthen_recording, two_step_walkway, walkway, WalkwayStep, WALKWAY_LANDING_FRACTION,
+    WALKWAY_STEP_LENGTH_M, WALKWAY_STEP_WIDTH_M,
+};
 pub use rng::Rng;
 pub use sensor::SensorModel;
 pub use subarea::{Subarea, SubareaPeaks};

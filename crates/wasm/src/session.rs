@@ -97,6 +97,13 @@ pub struct InstantMethods {
     pub midstance_method: MidstanceMethod,
 }
 
+/// The most values (prepared frames x cells) a `Session` prepares: a session keeps about 40
+/// bytes per value (measured and simulated maps in f64, the measured, simulated and difference
+/// views in f32, the window's f32 copy), so 2^24 values are about 640 MiB of wasm32's 4 GiB,
+/// beside the trial and the file's bytes. A stance above it is refused before its maps are
+/// allocated ([`stancelab_pipeline::PipelineError::TooLarge`] names the frames it can take).
+pub const SESSION_MAX_VALUES: usize = 1 << 24;
+
 /// A prepared trial, its current model, simulation maps and comparison.
 #[derive(Debug)]
 pub struct SessionCore {

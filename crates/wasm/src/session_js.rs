@@ -15,14 +15,15 @@ use wasm_bindgen::prelude::{wasm_bindgen, JsError, JsValue};
 
 use crate::frames::Which;
 use crate::js::{from_js, to_js};
-use crate::session::{SessionCore, SessionError};
+use crate::session::{SessionCore, SessionError, SESSION_MAX_VALUES};
 use crate::trial::Trial;
 
 /// What `new Session(trial, options)` may be told.
 #[derive(Clone, Debug, Default, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 struct SessionOptions {
-    /// Which detected stance to compare (0-based); default: the first complete one.
+    /// Which footprint to compare (0-based, as `trial.info().footprints` lists them); default:
+    /// the first complete one.
     stance: Option<usize>,
     /// Where the loads come from (`"force_plate"` or `"pressure"`); default: the force plate
     /// when it covers the stance over the grid, else the maps.
@@ -93,6 +94,7 @@ impl Session {
             &PrepareOptions {
                 stance: options.stance,
                 drive: options.drive,
+                max_prepared_values: Some(SESSION_MAX_VALUES),
             },
             options.model,
         )?;

@@ -223,6 +223,60 @@ impl MeasuredPressure {
             ))
     }
 
+    /// Frames `frames` of this recording as a recording of its own, starting at the time of
+    /// the first of them (so every frame keeps its time), with the pressure of each cell outside
+    /// `keep` (rows x cols row-major, when given) set to 0 Pa: one foot's frames on a plate that
+    /// held others. Copies only those frames.
+    ///
+    /// # Errors
+    /// [`TrialError::FrameOutOfRange`] for a range past the end or an empty one;
+    /// [`TrialError::Invalid`] for a `keep` that is not one entry per cell.
+    pub fn window(
+        &self,
+        frames: std::ops::Range<usize>,
+        keep: Option<&[bool]>,
+    ) -> Result<Self, TrialError> {
+        let cells = self.cells();
+        if frames.start >= frames.end || frames.end > self.frame_count() {
+            return Err(TrialError::FrameOutOfRange {
+                frame: frames.end.max(frames.start),
+                frames: self.frame_count(),
+            });
+        }
+        if let Some(keep) = keep {
+            if keep.len() != cells {
+                return Err(bad(format!(
+                    "a window's cell selection has {} cells, expected {} x {} = {cells}",
+                    keep.len(),
+                    self.rows,
+                    self.cols
+                )));
+            }
+        }
+        let mut frames_pa = self.frames_pa[frames.start * cells..frames.end * cells].to_vec();
+        if let Some(keep) = keep {
+            for frame in frames_pa.chunks_exact_mut(cells.max(1)) {
+                for (p, &kept) in frame.iter_mut().zip(keep) {
+                    if !kept {
+                        *p = 0.0;
+                    }
+                }
+            }
+        }
+        Ok(Self {
+            rows: self.rows,
+            cols: self.cols,
+            layout: self.layout.clone(),
+            placement: self.placement,
+            rate_hz: self.rate_hz,
+            start_time_s: self.time_s(frames.start),
+            frames_pa,
+            mask: self.mask.clone(),
+            original_units: self.original_units.clone(),
+            foot: self.foot,
+        })
+    }
+
     fn checked_frame(&self, frame: usize) -> Result<&[f32], TrialError> {
         self.frame(frame).ok_or(TrialError::FrameOutOfRange {
             frame,
