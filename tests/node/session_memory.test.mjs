@@ -5,7 +5,11 @@
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 
-import { exports, synthTrial, wasm } from './support.mjs';
+import { execFileSync } from 'node:child_process';
+import { readFileSync, rmSync } from 'node:fs';
+import { join } from 'node:path';
+
+import { cliPath, exports, scratchDir, synthTrial, wasm } from './support.mjs';
 
 const { bytes } = synthTrial(21);
 const NAME = 'synthetic_21.stlb';
@@ -114,4 +118,50 @@ test('50 trial and session create/free cycles do not grow wasm memory', () => {
     session.free();
   }
   assert.equal(exports.memory.buffer.byteLength / 65536, pages);
+});
+
+test('a 30,000-frame recording of one stance opens: the session holds only the stance frames', () => {
+  // 30,000 frames of the synthetic 32 x 92 plate are 353 MB of f32; a session that held the
+  // whole recording as maps (f64 measured and simulated, three f32 views) needed more than
+  // wasm32's 4 GiB.
+  const dir = scratchDir();
+  const path = join(dir, 'long.stlb');
+  execFileSync(cliPath(), ['synth', '--frames', '40', '--recording-frames', '30000', '--out', path, '--truth', join(dir, 'truth.json')], {
+    stdio: ['ignore', 'ignore', 'inherit'],
+  });
+  const bytes = readFileSync(path);
+  rmSync(dir, { recursive: true, force: true });
+  const trial = wasm.Trial.fromBytes(bytes, 'long.stlb');
+  assert.equal(trial.info().frames, 30000);
+  const session = new wasm.Session(trial);
+  trial.free();
+  const [stance] = session.stances();
+  assert.ok(stance.first > 14000 && stance.end < 16000, `stance at recording frames ${stance.first}..${stance.end}`);
+  const held = session.frameCount;
+  assert.ok(held <= stance.end - stance.first + 6, `${held} frames held for a ${stance.end - stance.first}-frame stance`);
+  assert.ok(session.statistics().instants.length > 0);
+  // wasm memory: the file's bytes and the f32 recording (each about 353 MB) and a session of
+  // about 70 frames; a session of all 30,000 frames would add more than 1.4 GB.
+  assert.ok(exports.memory.buffer.byteLength < 2.5 * bytes.length + 256 * 2 ** 20, `${exports.memory.buffer.byteLength} bytes of wasm memory`);
+  session.free();
+});
+
+test('a stance longer than a session can hold is refused before its maps are allocated', () => {
+  // A 16 x 16 plate loaded from frame 1 to the one before last: one stance of 65,600 frames,
+  // above the session's 2^24 values (65,536 frames of 256 cells).
+  const [frames, rows, cols] = [65602, 16, 16];
+  const header = `{'descr': '<f4', 'fortran_order': False, 'shape': (${frames}, ${rows}, ${cols}), }`;
+  const padded = header.padEnd(118, ' ') + '\n'; // magic (6) + version (2) + length (2) + 118 = 128
+  const bytes = new Uint8Array(128 + frames * rows * cols * 4);
+  bytes.set([0x93, 0x4e, 0x55, 0x4d, 0x50, 0x59, 1, 0, padded.length & 0xff, padded.length >> 8]);
+  bytes.set(new TextEncoder().encode(padded), 10);
+  const values = new Float32Array(bytes.buffer, 128);
+  for (let f = 1; f < frames - 1; f += 1) values.fill(100, (f * rows + 4) * cols + 4, (f * rows + 12) * cols + 4); // kPa
+  const trial = wasm.Trial.fromBytes(bytes, 'long_stance.npy', { pitch_mm: 5, rate_hz: 100 });
+  const before = exports.memory.buffer.byteLength;
+  assert.throws(() => new wasm.Session(trial), {
+    message: /^the stance and its margin span 65602 frames of 256 cells, more than the 16777216 values \(65536 frames of this grid\) that can be prepared here/,
+  });
+  assert.ok(exports.memory.buffer.byteLength - before < 64 * 2 ** 20, 'refused before allocating its maps');
+  trial.free();
 });

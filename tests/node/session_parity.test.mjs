@@ -128,8 +128,11 @@ test('measured maps and series equal what stancelab info reads', () => {
   assert.deepEqual(mine.subject, info.subject);
   assert.equal(firstDifference([...trial.totalForceN()], info.total_force_n, 1e-12), null);
   const session = new wasm.Session(trial);
-  // The maps' force is the recording's total load: the same f32 cells summed in f64 (1e-9).
-  assert.equal(firstDifference([...session.series('force_n', 'measured')], info.total_force_n, 1e-9), null);
+  // The maps' force is the recording's total load over the session's frames (the stance and
+  // 3 frames either side): the same f32 cells summed in f64 (1e-9).
+  const held = info.total_force_n.slice(session.firstFrame, session.firstFrame + session.frameCount);
+  assert.ok(session.frameCount > 0 && session.frameCount <= info.frames);
+  assert.equal(firstDifference([...session.series('force_n', 'measured')], held, 1e-9), null);
   session.free();
   trial.free();
 });

@@ -126,7 +126,9 @@ impl Session {
         self.core.model().name().to_owned()
     }
 
-    /// Frames of the measured recording (the simulated maps have the same).
+    /// Frames the session holds: the compared footprint's stance and 3 frames either side
+    /// (recording frames `firstFrame..firstFrame + frameCount`; the simulated maps have the
+    /// same).
     #[wasm_bindgen(getter, js_name = frameCount)]
     pub fn frame_count(&self) -> usize {
         self.core.maps().frame_count()
@@ -210,7 +212,14 @@ impl Session {
         .to_owned()
     }
 
-    /// Index of the compared stance among `stances()`.
+    /// The recording frame of the session's frame 0: the session holds the compared
+    /// footprint's frames only (its stance and 3 frames either side).
+    #[wasm_bindgen(getter, js_name = firstFrame)]
+    pub fn first_frame(&self) -> usize {
+        self.core.prepared().first_frame()
+    }
+
+    /// Index of the compared footprint among `stances()` (frames of the recording).
     #[wasm_bindgen(getter, js_name = stanceIndex)]
     pub fn stance_index(&self) -> usize {
         self.core.prepared().stance_index()
