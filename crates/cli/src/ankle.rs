@@ -2,7 +2,7 @@
 //! 002_e0727bf93a70e9fa.txt), optionally the threshold x ligament-modulus sensitivity grid, and
 //! a timing mode for bench/ankle.mjs.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::Result;
@@ -57,7 +57,7 @@ pub struct AnkleArgs {
     pub json: bool,
 }
 
-fn read_curve(path: &PathBuf) -> Result<Vec<StancePoint>> {
+fn read_curve(path: &Path) -> Result<Vec<StancePoint>> {
     let bytes = crate::io::read_bytes(path)?;
     let name = path.display().to_string();
     let is_sto = path
@@ -93,8 +93,7 @@ pub fn run(args: &AnkleArgs) -> Result<Value> {
     };
     let (geometry, bones) = match (&args.talus, &args.tibia) {
         (Some(talus), Some(tibia)) => {
-            let read = |p: &PathBuf| crate::io::read_bytes(p);
-            let (t, b) = (read(talus)?, read(tibia)?);
+            let (t, b) = (crate::io::read_bytes(talus)?, crate::io::read_bytes(tibia)?);
             let (tn, bn) = (talus.display().to_string(), tibia.display().to_string());
             let (g, report) =
                 AnkleGeometry::from_mesh_bytes((&t, &tn), (&b, &bn), &BoneImport::default())?;

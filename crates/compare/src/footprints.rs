@@ -21,9 +21,13 @@ pub const LOADED_FRACTION: f64 = 0.05;
 pub const PATCH_GAP_M: f64 = 0.015;
 
 /// Patches whose union is at most this long (m, the largest distance between their cells)
-/// are one foot (a heel and a forefoot without midfoot contact); two feet side by side or one
-/// step apart span more. Seed 000 Table 1's longest feet are about 0.30 m.
+/// and [`MAX_FOOT_WIDTH_M`] wide may be one foot (a heel and a forefoot without midfoot
+/// contact); two steps span more. Seed 000 Table 1's longest feet are about 0.30 m.
 pub const MAX_FOOT_SPAN_M: f64 = 0.34;
+
+/// Patches whose union is wider than this across its length (m) are not one foot: seed 000
+/// Table 1's widest feet are about 0.12 m.
+pub const MAX_FOOT_WIDTH_M: f64 = 0.15;
 
 /// A foot whose summed peak pressure is below this fraction of the heaviest foot's is noise.
 pub const MIN_FOOT_WEIGHT_FRACTION: f64 = 0.05;
@@ -307,51 +311,72 @@ impl Grid {
     }
 }
 
-/// Which foot each patch belongs to: patches are joined, heaviest span first, while the
-/// union's extent (the largest distance between the extreme cells in eight directions) stays
-/// within [`MAX_FOOT_SPAN_M`].
-fn join_patches(grid: &Grid, labels: &[usize], patches: usize) -> Vec<usize> {
-    // Extreme cell centres of each patch along x, y, x + y and x - y, both ways.
-    let mut extremes: Vec<Vec<[f64; 2]>> = vec![Vec::new(); patches];
-    for p in 0..patches {
-        let centres: Vec<[f64; 2]> = labels
-            .iter()
-            .enumerate()
-            .filter(|(_, &l)| l == p)
-            .map(|(cell, _)| grid.centre_m(cell))
-            .collect();
-        let keys: [fn(&[f64; 2]) -> f64; 4] =
-            [|c| c[0], |c| c[1], |c| c[0] + c[1], |c| c[0] - c[1]];
-        for key in keys {
-            let by = |a: &&[f64; 2], b: &&[f64; 2]| key(a).total_cmp(&key(b));
-            extremes[p].extend(centres.iter().min_by(by).copied());
-            extremes[p].extend(centres.iter().max_by(by).copied());
-        }
-    }
-    let span = |points: &[[f64; 2]]| {
-        let mut best = 0.0_f64;
-        for a in points {
-            for b in points {
-                best = best.max((a[0] - b[0]).hypot(a[1] - b[1]));
+/// Whether cells with these extreme centres (m) fit one foot: at most [`MAX_FOOT_SPAN_M`]
+/// between the farthest two, and at most [`MAX_FOOT_WIDTH_M`] across the line through them.
+/// Two feet side by side are wider than a foot; two steps are longer.
+fn one_foot(points: &[[f64; 2]]) -> bool {
+    let mut far = (0.0_f64, [0.0; 2], [0.0; 2]);
+    for a in points {
+        for b in points {
+            let d = (a[0] - b[0]).hypot(a[1] - b[1]);
+            if d > far.0 {
+                far = (d, *a, *b);
             }
         }
-        best
-    };
+    }
+    let (length, a, b) = far;
+    if length > MAX_FOOT_SPAN_M {
+        return false;
+    }
+    if length == 0.0 {
+        return true;
+    }
+    let normal = [-(b[1] - a[1]) / length, (b[0] - a[0]) / length];
+    let across = points
+        .iter()
+        .map(|p| (p[0] - a[0]) * normal[0] + (p[1] - a[1]) * normal[1]);
+    let (lo, hi) = across.fold((0.0_f64, 0.0_f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    hi - lo <= MAX_FOOT_WIDTH_M
+}
+
+/// Which foot each patch belongs to: patches join the first foot (in the order they were
+/// found) whose cells and theirs still fit one foot ([`one_foot`]), else start a foot.
+fn join_patches(grid: &Grid, labels: &[usize], patches: usize) -> Vec<usize> {
+    let mut centres: Vec<Vec<[f64; 2]>> = vec![Vec::new(); patches];
+    for (cell, &label) in labels.iter().enumerate() {
+        if let Some(list) = centres.get_mut(label) {
+            list.push(grid.centre_m(cell));
+        }
+    }
+    // Extreme cell centres of each patch along x, y, x + y and x - y, both ways.
+    let keys: [fn(&[f64; 2]) -> f64; 4] = [|c| c[0], |c| c[1], |c| c[0] + c[1], |c| c[0] - c[1]];
+    let extremes: Vec<Vec<[f64; 2]>> = centres
+        .iter()
+        .map(|list| {
+            let mut out = Vec::with_capacity(8);
+            for key in keys {
+                let by = |a: &&[f64; 2], b: &&[f64; 2]| key(a).total_cmp(&key(b));
+                out.extend(list.iter().min_by(by).copied());
+                out.extend(list.iter().max_by(by).copied());
+            }
+            out
+        })
+        .collect();
     let mut foot_of = vec![usize::MAX; patches];
     let mut feet: Vec<Vec<[f64; 2]>> = Vec::new();
-    for p in 0..patches {
+    for (p, patch) in extremes.iter().enumerate() {
         let fits = feet.iter().position(|points| {
-            let union: Vec<[f64; 2]> = points.iter().chain(&extremes[p]).copied().collect();
-            span(&union) <= MAX_FOOT_SPAN_M
+            let union: Vec<[f64; 2]> = points.iter().chain(patch).copied().collect();
+            one_foot(&union)
         });
         match fits {
             Some(k) => {
-                feet[k].extend(extremes[p].iter().copied());
+                feet[k].extend(patch.iter().copied());
                 foot_of[p] = k;
             }
             None => {
                 foot_of[p] = feet.len();
-                feet.push(extremes[p].clone());
+                feet.push(patch.clone());
             }
         }
     }
@@ -394,4 +419,89 @@ fn region_stances(
             ..s
         })
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{find_footprints, StanceThresholds};
+    use stancelab_trial::pressure::{AnteriorDirection, GridPlacement, SensorLayout};
+    use stancelab_trial::MeasuredPressure;
+
+    /// A 5 mm plate of `rows x cols` cells, 100 Hz, whose frames 2..frames-2 carry 200 kPa on
+    /// the cells `loaded(frame, row, col)` picks.
+    fn plate(
+        rows: usize,
+        cols: usize,
+        frames: usize,
+        loaded: impl Fn(usize, usize, usize) -> bool,
+    ) -> MeasuredPressure {
+        let mut frames_pa = vec![0.0_f32; frames * rows * cols];
+        for f in 2..frames - 2 {
+            for r in 0..rows {
+                for c in 0..cols {
+                    if loaded(f, r, c) {
+                        frames_pa[(f * rows + r) * cols + c] = 2e5;
+                    }
+                }
+            }
+        }
+        MeasuredPressure {
+            rows,
+            cols,
+            layout: SensorLayout::Grid {
+                row_pitch_m: 0.005,
+                col_pitch_m: 0.005,
+                sensor_area_m2: 2.5e-5,
+            },
+            placement: GridPlacement::unplaced(AnteriorDirection::PlusX),
+            rate_hz: 100.0,
+            start_time_s: 0.0,
+            frames_pa,
+            mask: vec![true; rows * cols],
+            original_units: "kPa".to_owned(),
+            foot: None,
+        }
+    }
+
+    fn footprints(rec: &MeasuredPressure) -> Vec<super::Footprint> {
+        let total = rec.total_force_series_n().unwrap();
+        find_footprints(rec, &total, &StanceThresholds::default()).unwrap()
+    }
+
+    #[test]
+    fn a_heel_and_a_forefoot_without_midfoot_contact_are_one_foot() {
+        // Heel columns 2..14 and forefoot 26..50 (a 60 mm unloaded arch between them), 0.24 m
+        // from heel to toes: one foot, so the stance keeps the whole grid.
+        let rec = plate(24, 60, 40, |_, r, c| {
+            (6..18).contains(&r) && ((2..14).contains(&c) || (26..50).contains(&c))
+        });
+        let found = footprints(&rec);
+        assert_eq!(found.len(), 1);
+        assert!(found[0].region.is_none());
+        assert_eq!((found[0].stance.first, found[0].stance.end), (2, 38));
+    }
+
+    #[test]
+    fn two_feet_side_by_side_are_two_footprints_with_their_own_cells() {
+        // Two 0.2 m x 0.06 m feet 0.1 m apart across the plate, the second landing 10 frames
+        // later: two footprints, each stance from its own load.
+        let rec = plate(60, 50, 60, |f, r, c| {
+            (5..45).contains(&c) && ((4..16).contains(&r) || ((36..48).contains(&r) && f >= 12))
+        });
+        let found = footprints(&rec);
+        assert_eq!(found.len(), 2, "{found:?}");
+        let (a, b) = (&found[0], &found[1]);
+        assert_eq!((a.stance.first, b.stance.first), (2, 12));
+        let (ra, rb) = (a.region.as_ref().unwrap(), b.region.as_ref().unwrap());
+        assert!(
+            ra.rows[1] <= 20 && rb.rows[0] >= 32,
+            "{:?} {:?}",
+            ra.rows,
+            rb.rows
+        );
+        assert!(
+            ra.cells.iter().zip(&rb.cells).all(|(&x, &y)| !(x && y)),
+            "no cell in both"
+        );
+    }
 }

@@ -47,7 +47,7 @@ pub use error::CompareError;
 pub use foot_frame::{FootDimensions, FootFrame};
 pub use footprints::{
     find_footprints, loaded_extent, Footprint, FootprintRegion, LOADED_FRACTION, MAX_FOOT_SPAN_M,
-    MIN_FOOT_WEIGHT_FRACTION, PATCH_GAP_M, REGION_MARGIN_M,
+    MAX_FOOT_WIDTH_M, MIN_FOOT_WEIGHT_FRACTION, PATCH_GAP_M, REGION_MARGIN_M,
 };
 pub use instants::{
     detect_instants, Instant, InstantInputs, MidstanceMethod, PeakMethod, StanceInstants,
