@@ -151,7 +151,7 @@ test('a stance longer than a session can hold is refused before its maps are all
   // above the session's 2^24 values (65,536 frames of 256 cells).
   const [frames, rows, cols] = [65602, 16, 16];
   const header = `{'descr': '<f4', 'fortran_order': False, 'shape': (${frames}, ${rows}, ${cols}), }`;
-  const padded = header.padEnd(118, ' ') + '\n'; // magic (6) + version (2) + length (2) + 118 = 128
+  const padded = header.padEnd(117, ' ') + '\n'; // magic (6) + version (2) + length (2) + 118 = 128
   const bytes = new Uint8Array(128 + frames * rows * cols * 4);
   bytes.set([0x93, 0x4e, 0x55, 0x4d, 0x50, 0x59, 1, 0, padded.length & 0xff, padded.length >> 8]);
   bytes.set(new TextEncoder().encode(padded), 10);
