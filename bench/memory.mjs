@@ -5,9 +5,8 @@
 //
 // Needs a release CLI (built here with cargo) and GNU time at /usr/bin/time for each child's
 // peak resident set. Prints, per command, peak RSS and wall time of both runs, the long/alone
-// ratios (budget: <= 2 for a recording whose raw f32 frames fit in the stance-alone run's
-// memory; above that the recording itself, held once as f32 and once as the file's bytes, is
-// the floor, printed beside), and memory per prepared stance frame. Nothing here asserts.
+// ratios (budget: <= 2; the CLI reads a long bundle by footprint, so the recording's own f32
+// size, printed beside, is no floor), and memory per stance frame. Nothing here asserts.
 
 import { execFileSync, spawnSync } from 'node:child_process';
 import { existsSync, mkdtempSync, rmSync } from 'node:fs';
@@ -62,13 +61,11 @@ for (const [command] of commands) {
   const a = measure([command, alone, '--json']);
   const b = measure([command, long, '--json']);
   const doc = command === 'compare' ? b.json : null;
-  const stanceFrames = doc ? doc.comparison.time_s.length : info.frames;
+  const stanceFrames = doc ? doc.comparison.time_s.length : info.frames; // diagnose: the whole short trial
   const ratio = b.rssMb / a.rssMb;
-  const aboveFloor = (b.rssMb - 2 * rawMb) / a.rssMb;
   console.log(
     `${command}: alone ${a.rssMb.toFixed(1)} MiB ${a.seconds.toFixed(2)} s; long ${b.rssMb.toFixed(1)} MiB ${b.seconds.toFixed(2)} s; ` +
       `long/alone memory ${ratio.toFixed(2)} (goal <= 2), time ${(b.seconds / a.seconds).toFixed(2)}; ` +
-      `long above the recording's floor (file bytes + f32 frames) / alone ${aboveFloor.toFixed(2)}; ` +
       `${((a.rssMb * 1024) / stanceFrames).toFixed(0)} KiB per stance frame alone`,
   );
 }

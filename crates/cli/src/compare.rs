@@ -7,11 +7,12 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use stancelab_pipeline::{
-    prepare, ComparisonDocument, Drive, ModelConfig, PrepareOptions, PreparedTrial, Simulation,
+    prepare, prepare_window, ComparisonDocument, Drive, ModelConfig, PrepareOptions, PreparedTrial,
     TrialIdentity,
 };
 use stancelab_trial::Trial;
 
+use crate::bundle_window;
 use crate::import::{load, NpyArgs};
 use crate::law_args::{LawArgs, LawName};
 
@@ -82,23 +83,22 @@ impl DriveArg {
 
 /// Reads and prepares one trial file, with the file name on every error.
 pub fn prepare_file(file: &Path, options: &PrepareOptions) -> Result<PreparedTrial> {
-    let (trial, _) = load(file, &NpyArgs::default())?;
-    prepare(&trial, options).with_context(|| format!("{}: preparing the trial", file.display()))
+    Ok(load_and_prepare(file, options)?.1)
 }
 
-/// Prepares and simulates one trial, with the file name on every error.
-pub fn simulate_trial(
-    trial: &Trial,
-    file: &Path,
-    model: &ModelConfig,
-    options: &PrepareOptions,
-) -> Result<(PreparedTrial, Simulation)> {
-    let name = file.display();
-    let prepared = prepare(trial, options).with_context(|| format!("{name}"))?;
-    let simulation = prepared
-        .simulate(model)
-        .with_context(|| format!("{name}"))?;
-    Ok((prepared, simulation))
+/// Reads one trial file for the footprint `options.stance` picks and prepares it: of a long
+/// bundle only that footprint's frames are read (`bundle_window`), any other file whole.
+pub fn load_and_prepare(file: &Path, options: &PrepareOptions) -> Result<(Trial, PreparedTrial)> {
+    let context = || format!("{}: preparing the trial", file.display());
+    if let Some((trial, window)) =
+        bundle_window::read_footprint(file, options.stance, bundle_window::READ_WHOLE_BELOW_BYTES)?
+    {
+        let prepared = prepare_window(&trial, options, &window).with_context(context)?;
+        return Ok((trial, prepared));
+    }
+    let (trial, _) = load(file, &NpyArgs::default())?;
+    let prepared = prepare(&trial, options).with_context(context)?;
+    Ok((trial, prepared))
 }
 
 /// The comparison document of one trial.
@@ -109,27 +109,39 @@ pub fn compare_trial(
     options: &PrepareOptions,
 ) -> Result<ComparisonDocument> {
     let model = model_args.config()?;
-    let (prepared, simulation) = simulate_trial(trial, file, &model, options)?;
+    let prepared = prepare(trial, options).with_context(|| format!("{}", file.display()))?;
+    compare_prepared(trial, &prepared, file, &model)
+}
+
+/// The comparison document of a prepared trial under `model`.
+fn compare_prepared(
+    trial: &Trial,
+    prepared: &PreparedTrial,
+    file: &Path,
+    model: &ModelConfig,
+) -> Result<ComparisonDocument> {
     let name = file.display().to_string();
+    let simulation = prepared.simulate(model).with_context(|| name.clone())?;
     let comparison = prepared
         .compare(&simulation)
         .with_context(|| name.clone())?;
     Ok(ComparisonDocument::new(
         TrialIdentity::of(&name, trial),
-        &model,
-        &prepared,
+        model,
+        prepared,
         comparison,
     ))
 }
 
 /// Runs the subcommand and returns its JSON.
 pub fn run(args: &CompareArgs) -> Result<serde_json::Value> {
-    let (trial, _) = load(&args.trial, &NpyArgs::default())?;
     let options = PrepareOptions {
         stance: args.stance,
         drive: args.drive.map(DriveArg::drive),
         ..PrepareOptions::default()
     };
-    let out = compare_trial(&trial, &args.trial, &args.model, &options)?;
+    let (trial, prepared) = load_and_prepare(&args.trial, &options)?;
+    let model = args.model.config()?;
+    let out = compare_prepared(&trial, &prepared, &args.trial, &model)?;
     Ok(serde_json::to_value(out)?)
 }

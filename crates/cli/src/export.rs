@@ -12,8 +12,7 @@ use stancelab_pipeline::{ModelConfig, PreparedTrial};
 use stancelab_results::{ankle_section, document_from_pipeline, AnkleSection, DEFAULT_MAX_FRAMES};
 
 use crate::calibrate::start_model;
-use crate::compare::{simulate_trial, ModelArgs};
-use crate::import::{load, NpyArgs};
+use crate::compare::{load_and_prepare, ModelArgs};
 use crate::io::write_bytes;
 
 /// Arguments of `stancelab export`.
@@ -84,17 +83,17 @@ fn export_model(args: &ExportArgs) -> Result<ModelConfig> {
 
 /// Runs the subcommand: writes the document and returns a summary of it.
 pub fn run(args: &ExportArgs) -> Result<serde_json::Value> {
-    let (trial, _) = load(&args.trial, &NpyArgs::default())?;
     let model = export_model(args)?;
-    let (prepared, simulation) = simulate_trial(
-        &trial,
+    let (trial, prepared) = load_and_prepare(
         &args.trial,
-        &model,
         &stancelab_pipeline::PrepareOptions {
             stance: args.stance,
             ..Default::default()
         },
     )?;
+    let simulation = prepared
+        .simulate(&model)
+        .with_context(|| args.trial.display().to_string())?;
     let file = args.trial.display().to_string();
     let subject = trial.subject.as_ref().map_or_else(
         || {

@@ -67,12 +67,11 @@ fn file_kind(meta: &std::fs::Metadata) -> &'static str {
     }
 }
 
-/// Reads a whole regular file of at most `limit_bytes`; reads at most one byte past the
-/// limit, so an endless or growing file is refused, not read until memory runs out.
+/// Opens a regular file (not a device, pipe, socket or directory) and reads its metadata.
 ///
 /// # Errors
-/// [`InputFileError`]: not a regular file, larger than the limit, or unreadable.
-pub fn read_bounded(path: &Path, limit_bytes: u64) -> Result<Vec<u8>, InputFileError> {
+/// [`InputFileError::NotAFile`] or [`InputFileError::Io`].
+pub fn open_regular(path: &Path) -> Result<(std::fs::File, std::fs::Metadata), InputFileError> {
     let io = |source| InputFileError::Io {
         path: path.to_owned(),
         source,
@@ -85,6 +84,20 @@ pub fn read_bounded(path: &Path, limit_bytes: u64) -> Result<Vec<u8>, InputFileE
             kind: file_kind(&meta),
         });
     }
+    Ok((file, meta))
+}
+
+/// Reads a whole regular file of at most `limit_bytes`; reads at most one byte past the
+/// limit, so an endless or growing file is refused, not read until memory runs out.
+///
+/// # Errors
+/// [`InputFileError`]: not a regular file, larger than the limit, or unreadable.
+pub fn read_bounded(path: &Path, limit_bytes: u64) -> Result<Vec<u8>, InputFileError> {
+    let io = |source| InputFileError::Io {
+        path: path.to_owned(),
+        source,
+    };
+    let (file, meta) = open_regular(path)?;
     let too_large = || InputFileError::TooLarge {
         path: path.to_owned(),
         limit_mib: limit_bytes >> 20,

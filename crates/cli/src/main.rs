@@ -8,6 +8,7 @@
 
 mod ankle;
 mod bench;
+mod bundle_window;
 mod calibrate;
 mod compare;
 mod contact;

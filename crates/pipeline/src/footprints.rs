@@ -89,7 +89,7 @@ pub fn footprint_summaries(trial: &Trial) -> Vec<FootprintSummary> {
 
 /// The side the footprint's cues read, on its own frames and cells.
 fn read_side(rec: &MeasuredPressure, footprint: &Footprint) -> (Side, SideSource) {
-    let window = steps::window(&footprint.stance, rec.frame_count());
+    let window = steps::footprint_window(&footprint.stance, rec.frame_count());
     let stance = steps::in_window(&footprint.stance, window.start);
     let keep = footprint.region.as_ref().map(|r| r.cells.as_slice());
     rec.window(window, keep)

@@ -31,8 +31,11 @@ pub use effects::{
 pub use error::{Cause, PipelineError};
 pub use footprints::{footprint_summaries, FootprintSummary, SideSource};
 pub use model::{ModelConfig, DEFAULT_STIFFNESS_PA_PER_M};
-pub use prepare::{prepare, Drive, PrepareOptions, PreparedTrial, Registration};
+pub use prepare::{
+    prepare, prepare_window, Drive, PrepareOptions, PreparedTrial, RecordingWindow, Registration,
+};
 pub use rasterise::rasterise_stance;
+pub use steps::{choose_footprint, footprint_window};
 pub use summary::{
     FootMarkerNames, MarkerSummary, PlateSummary, PressureSummary, SummaryError, TrialSummary,
 };

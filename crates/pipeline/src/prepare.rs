@@ -7,8 +7,8 @@
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use stancelab_compare::{
-    CompareError, FootDimensions, FootFrame, Footprint, MapSeries, RegionMasks, SideEvidence,
-    StanceInstants, StanceInterval,
+    find_footprints, CompareError, FootDimensions, FootFrame, Footprint, MapSeries, RegionMasks,
+    SideEvidence, StanceInstants, StanceInterval, StanceThresholds,
 };
 use stancelab_core::geometry::{ContactElements, Side, SoleMesh};
 use stancelab_core::raster::SensorGrid;
@@ -268,7 +268,7 @@ pub fn prepare(trial: &Trial, options: &PrepareOptions) -> Result<PreparedTrial,
     }
     let (footprints, stance_index) = steps::footprint(full, options)?;
     let footprint = &footprints[stance_index];
-    let window = steps::window(&footprint.stance, full.frame_count());
+    let window = steps::footprint_window(&footprint.stance, full.frame_count());
     steps::check_window_size(&window, full.cells(), options.max_prepared_values)?;
     let first_frame = window.start;
     let keep = footprint.region.as_ref().map(|r| r.cells.as_slice());
@@ -326,4 +326,61 @@ pub fn prepare(trial: &Trial, options: &PrepareOptions) -> Result<PreparedTrial,
         registration: registered.registration,
         notes,
     })
+}
+
+/// Where a trial read for one footprint comes from (a long recording of which only that
+/// footprint's frames were read): the recording frame its first frame is, and every footprint of
+/// the whole recording (frames of the recording, as [`PreparedTrial::footprints`] lists them).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RecordingWindow {
+    /// The recording frame of the trial's frame 0.
+    pub first_frame: usize,
+    /// Every footprint of the recording.
+    pub footprints: Vec<Footprint>,
+}
+
+/// [`prepare`] of a trial that holds only some frames of a recording (`window` says which and
+/// lists the recording's footprints): `options.stance` indexes `window.footprints`, and the
+/// prepared trial's footprints, stances, stance index and first frame are the recording's, as
+/// [`prepare`] on the whole recording gives them.
+///
+/// # Errors
+/// [`prepare`]'s; [`PipelineError::StanceIndex`] or [`PipelineError::NoCompleteStance`] on
+/// `window.footprints`; [`PipelineError::Model`] when the trial's frames do not hold the
+/// chosen footprint.
+pub fn prepare_window(
+    trial: &Trial,
+    options: &PrepareOptions,
+    window: &RecordingWindow,
+) -> Result<PreparedTrial, PipelineError> {
+    let index = steps::choose_footprint(&window.footprints, options.stance)?;
+    let chosen = window.footprints[index].stance;
+    let rec = trial.pressure.first().ok_or(PipelineError::NoPressure)?;
+    let total = rec.total_force_series_n().at("total load")?;
+    let local =
+        find_footprints(rec, &total, &StanceThresholds::default()).at("detecting stances")?;
+    let held = local.iter().position(|f| {
+        f.stance.first + window.first_frame == chosen.first
+            && f.stance.end + window.first_frame == chosen.end
+    });
+    let Some(local_index) = held else {
+        return Err(PipelineError::Model {
+            reason: format!(
+                "the frames read (from recording frame {}) do not hold stance {index} (frames {}..{}); read the recording whole",
+                window.first_frame, chosen.first, chosen.end
+            ),
+        });
+    };
+    let mut prepared = prepare(
+        trial,
+        &PrepareOptions {
+            stance: Some(local_index),
+            ..*options
+        },
+    )?;
+    prepared.first_frame += window.first_frame;
+    prepared.stances = window.footprints.iter().map(|f| f.stance).collect();
+    prepared.footprints.clone_from(&window.footprints);
+    prepared.stance_index = index;
+    Ok(prepared)
 }

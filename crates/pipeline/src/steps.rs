@@ -53,26 +53,37 @@ pub(crate) fn footprint(
     let total = full.total_force_series_n().at("total load")?;
     let footprints =
         find_footprints(full, &total, &StanceThresholds::default()).at("detecting stances")?;
-    let index = match options.stance {
-        Some(k) if k < footprints.len() => k,
-        Some(k) => {
-            return Err(PipelineError::StanceIndex {
-                requested: k,
-                found: footprints.len(),
-            })
-        }
+    let index = choose_footprint(&footprints, options.stance)?;
+    Ok((footprints, index))
+}
+
+/// The index of the footprint to use: `requested`, else the first complete one.
+///
+/// # Errors
+/// [`PipelineError::StanceIndex`] past the end; [`PipelineError::NoCompleteStance`] when none
+/// is complete.
+pub fn choose_footprint(
+    footprints: &[Footprint],
+    requested: Option<usize>,
+) -> Result<usize, PipelineError> {
+    match requested {
+        Some(k) if k < footprints.len() => Ok(k),
+        Some(k) => Err(PipelineError::StanceIndex {
+            requested: k,
+            found: footprints.len(),
+        }),
         None => footprints.iter().position(|f| f.stance.complete).ok_or(
             PipelineError::NoCompleteStance {
                 found: footprints.len(),
             },
-        )?,
-    };
-    Ok((footprints, index))
+        ),
+    }
 }
 
-/// The recording's frames prepared for `stance`: its frames and [`WINDOW_MARGIN_FRAMES`]
-/// either side, within the recording's `frames`.
-pub(crate) fn window(stance: &StanceInterval, frames: usize) -> std::ops::Range<usize> {
+/// The recording's frames prepared for `stance`: its frames and 3 frames either side (enough
+/// for frame-differencing estimates at the stance's ends), within the recording's `frames`.
+#[must_use]
+pub fn footprint_window(stance: &StanceInterval, frames: usize) -> std::ops::Range<usize> {
     stance.first.saturating_sub(WINDOW_MARGIN_FRAMES)
         ..(stance.end + WINDOW_MARGIN_FRAMES).min(frames)
 }
