@@ -16,6 +16,7 @@ import { drawRelief, drawReliefRamp, hasRelief, reliefSummary } from './relief_m
  * @property {Uint8Array} bytes
  * @property {string} fileName
  * @property {object} [model] the current ModelConfig
+ * @property {number} [stance] the footprint the page compares (0-based)
  */
 
 /**
@@ -215,7 +216,7 @@ export function mountDiagnosePanel(container, { getTrialBytes, onModel }) {
       stop();
       status.textContent = `Error: ${event.message}`;
     };
-    w.postMessage({ bytes: input.bytes, fileName: input.fileName, model: input.model }, [input.bytes.buffer]);
+    w.postMessage({ bytes: input.bytes, fileName: input.fileName, model: input.model, stance: input.stance }, [input.bytes.buffer]);
   });
 
   /**

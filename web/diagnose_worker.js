@@ -11,16 +11,22 @@ import init, { Trial, diagnoseTrial } from '../pkg/stancelab_wasm.js';
  * @property {Uint8Array} bytes the trial file
  * @property {string} fileName names the format and the file in messages
  * @property {object | undefined} model the start ModelConfig (undefined: the default)
+ * @property {number | undefined} stance the footprint to diagnose (undefined: the first complete one)
  */
 
 self.onmessage = async (/** @type {MessageEvent<DiagnoseRequest>} */ event) => {
-  const { bytes, fileName, model } = event.data;
+  const { bytes, fileName, model, stance } = event.data;
   try {
     await init();
     const trial = Trial.fromBytes(bytes, fileName, undefined);
-    const result = diagnoseTrial(trial, model, (/** @type {unknown} */ progress) => {
-      self.postMessage({ type: 'progress', progress });
-    });
+    const result = diagnoseTrial(
+      trial,
+      model,
+      (/** @type {unknown} */ progress) => {
+        self.postMessage({ type: 'progress', progress });
+      },
+      stance,
+    );
     const cells = result.rows * result.cols;
     const frames = result.frameCount;
     const before = new Float32Array(frames * cells);

@@ -119,7 +119,7 @@ class Viewer {
       getTrialBytes: async () => {
         const session = this.session;
         // A copy: a view may transfer it to a worker, which would detach the page's own bytes.
-        return session === null ? null : { bytes: session.bytes.slice(), fileName: session.fileName, model: session.model };
+        return session === null ? null : { bytes: session.bytes.slice(), fileName: session.fileName, model: session.model, stance: session.stanceIndex };
       },
       onModel: (model) => {
         this.modelPanel.show(model);

@@ -43,17 +43,23 @@ fn residuals_kpa(
     Ok(out)
 }
 
-/// Runs the workflow on `trial` from `model` (`None`: the default model); `progress(p)` gets
-/// `{step, stage, fraction_of_step}` before each refit.
+/// Runs the workflow on footprint `stance` of `trial` (`None`: the first complete one) from
+/// `model`; `progress(p)` gets `{step, stage, fraction_of_step}` before each refit.
 ///
 /// # Errors
 /// The pipeline's or the diagnosis's message (stance too short, model not simulable).
 pub fn run(
     trial: &stancelab_trial::Trial,
     model: &ModelConfig,
+    stance: Option<usize>,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<DiagnoseResult, String> {
-    let prepared = prepare(trial, &PrepareOptions::default()).map_err(|e| e.to_string())?;
+    let options = PrepareOptions {
+        stance,
+        max_prepared_values: Some(crate::session::SESSION_MAX_VALUES),
+        ..PrepareOptions::default()
+    };
+    let prepared = prepare(trial, &options).map_err(|e| e.to_string())?;
     let d: Diagnosis =
         diagnose_with_progress(&prepared, model, &DiagnoseOptions::default(), progress)
             .map_err(|e| e.to_string())?;
@@ -84,7 +90,8 @@ pub fn run(
 }
 
 /// Diagnoses a loaded trial. `model` is a `ModelConfig` object (or undefined); `progress` an
-/// optional function called with `{step, stage, fraction_of_step}`.
+/// optional function called with `{step, stage, fraction_of_step}`; `stance` the footprint
+/// (0-based, as `trial.info().footprints` lists them; undefined: the first complete one).
 ///
 /// # Errors
 /// Throws an `Error` with the message of the step that failed.
@@ -93,6 +100,7 @@ pub fn diagnose_trial(
     trial: &Trial,
     model: Option<JsValue>,
     progress: Option<js_sys::Function>,
+    stance: Option<usize>,
 ) -> Result<DiagnoseResult, JsError> {
     let model: ModelConfig = from_js(model, "model")?;
     let mut report = |p: &Progress| {
@@ -101,7 +109,7 @@ pub fn diagnose_trial(
             if f.call1(&JsValue::NULL, &v).is_err() {}
         }
     };
-    run(&trial.trial, &model, &mut report).map_err(|e| JsError::new(&e))
+    run(&trial.trial, &model, stance, &mut report).map_err(|e| JsError::new(&e))
 }
 
 #[wasm_bindgen]

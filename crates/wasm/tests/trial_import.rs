@@ -227,6 +227,7 @@ fn info_has_the_keys_the_page_reads_and_no_per_frame_arrays() {
         keys(&info),
         [
             "file",
+            "footprints",
             "force_plates",
             "format",
             "frames",
@@ -252,6 +253,19 @@ fn info_has_the_keys_the_page_reads_and_no_per_frame_arrays() {
             "rows",
             "sensor_area_mm2",
             "start_time_s"
+        ]
+    );
+    // One footprint per stance of the insole, each a few numbers (no per-frame arrays).
+    assert_eq!(
+        keys(&info["footprints"][0]),
+        [
+            "cols",
+            "region_mm",
+            "rows",
+            "shared_plate",
+            "side",
+            "side_from",
+            "stance"
         ]
     );
     assert_eq!(
