@@ -2,10 +2,10 @@
 //! 002_e0727bf93a70e9fa.txt), optionally the threshold x ligament-modulus sensitivity grid, and
 //! a timing mode for bench/ankle.mjs.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Args, ValueEnum};
 use serde_json::{json, Value};
 use stancelab_ankle::sensitivity::{sensitivity, SensitivityGrid};
@@ -57,8 +57,8 @@ pub struct AnkleArgs {
     pub json: bool,
 }
 
-fn read_curve(path: &PathBuf) -> Result<Vec<StancePoint>> {
-    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+fn read_curve(path: &Path) -> Result<Vec<StancePoint>> {
+    let bytes = crate::io::read_bytes(path)?;
     let name = path.display().to_string();
     let is_sto = path
         .extension()
@@ -93,10 +93,7 @@ pub fn run(args: &AnkleArgs) -> Result<Value> {
     };
     let (geometry, bones) = match (&args.talus, &args.tibia) {
         (Some(talus), Some(tibia)) => {
-            let read = |p: &PathBuf| {
-                std::fs::read(p).with_context(|| format!("cannot read {}", p.display()))
-            };
-            let (t, b) = (read(talus)?, read(tibia)?);
+            let (t, b) = (crate::io::read_bytes(talus)?, crate::io::read_bytes(tibia)?);
             let (tn, bn) = (talus.display().to_string(), tibia.display().to_string());
             let (g, report) =
                 AnkleGeometry::from_mesh_bytes((&t, &tn), (&b, &bn), &BoneImport::default())?;

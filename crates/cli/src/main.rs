@@ -9,6 +9,7 @@
 
 mod ankle;
 mod bench;
+mod bundle_window;
 mod calibrate;
 mod compare;
 mod contact;

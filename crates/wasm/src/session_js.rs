@@ -15,14 +15,15 @@ use wasm_bindgen::prelude::{wasm_bindgen, JsError, JsValue};
 
 use crate::frames::Which;
 use crate::js::{from_js, index, to_js};
-use crate::session::{SessionCore, SessionError};
+use crate::session::{SessionCore, SessionError, SESSION_MAX_VALUES};
 use crate::trial::Trial;
 
 /// What `new Session(trial, options)` may be told.
 #[derive(Clone, Debug, Default, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 struct SessionOptions {
-    /// Which detected stance to compare (0-based); default: the first complete one.
+    /// Which footprint to compare (0-based, as `trial.info().footprints` lists them); default:
+    /// the first complete one.
     stance: Option<usize>,
     /// Where the loads come from (`"force_plate"` or `"pressure"`); default: the force plate
     /// when it covers the stance over the grid, else the maps.
@@ -93,6 +94,7 @@ impl Session {
             &PrepareOptions {
                 stance: options.stance,
                 drive: options.drive,
+                max_prepared_values: Some(SESSION_MAX_VALUES),
             },
             options.model,
         )?;
@@ -124,7 +126,9 @@ impl Session {
         self.core.model().name().to_owned()
     }
 
-    /// Frames of the measured recording (the simulated maps have the same).
+    /// Frames the session holds: the compared footprint's stance and 3 frames either side
+    /// (recording frames `firstFrame..firstFrame + frameCount`; the simulated maps have the
+    /// same).
     #[wasm_bindgen(getter, js_name = frameCount)]
     pub fn frame_count(&self) -> usize {
         self.core.maps().frame_count()
@@ -208,7 +212,14 @@ impl Session {
         .to_owned()
     }
 
-    /// Index of the compared stance among `stances()`.
+    /// The recording frame of the session's frame 0: the session holds the compared
+    /// footprint's frames only (its stance and 3 frames either side).
+    #[wasm_bindgen(getter, js_name = firstFrame)]
+    pub fn first_frame(&self) -> usize {
+        self.core.prepared().first_frame()
+    }
+
+    /// Index of the compared footprint among `stances()` (frames of the recording).
     #[wasm_bindgen(getter, js_name = stanceIndex)]
     pub fn stance_index(&self) -> usize {
         self.core.prepared().stance_index()
