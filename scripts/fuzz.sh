@@ -7,6 +7,7 @@
 #   ./scripts/fuzz.sh                        every target for 30 s (what CI runs)
 #   ./scripts/fuzz.sh --seconds 300          every target for 300 s
 #   ./scripts/fuzz.sh --long                 every target for an hour
+#   ./scripts/fuzz.sh --jobs 1               one target at a time (default: one per core)
 #   ./scripts/fuzz.sh kinetics_c3d bundle    only these targets
 #   ./scripts/fuzz.sh --list                 the targets
 #
@@ -19,6 +20,7 @@ set -euo pipefail
 source "$(dirname "$0")/lib.sh"
 
 seconds=30
+jobs=$(nproc 2>/dev/null || echo 2)
 targets=()
 list_only=0
 while [ "$#" -gt 0 ]; do
@@ -28,9 +30,14 @@ while [ "$#" -gt 0 ]; do
       seconds=$2
       shift
       ;;
+    --jobs)
+      [ "$#" -ge 2 ] && [[ "$2" =~ ^[1-9][0-9]*$ ]] || die "--jobs needs a whole number >= 1"
+      jobs=$2
+      shift
+      ;;
     --long) seconds=3600 ;;
     --list) list_only=1 ;;
-    -*) die "unknown option $1; use --seconds N, --long or --list" ;;
+    -*) die "unknown option $1; use --seconds N, --jobs N, --long or --list" ;;
     *) targets+=("$1") ;;
   esac
   shift
@@ -193,16 +200,13 @@ else
   done
 fi
 
-results=()
-failed=0
-mkdir -p test-output/fuzz
-for target in "${targets[@]}"; do
-  artifacts="fuzz/artifacts/$target"
+# One target's run; its summary line goes to test-output/fuzz/TARGET.result and its status
+# (0, or 1 for a finding) to TARGET.status.
+fuzz_one() {
+  local target=$1 artifacts="fuzz/artifacts/$1" output="test-output/fuzz/$1.log"
   mkdir -p "$artifacts"
+  local before status=0 executions corpus crashes
   before=$(find "$artifacts" -type f | wc -l)
-  output="test-output/fuzz/$target.log"
-  log "fuzzing $target for ${seconds}s (log: $output)"
-  status=0
   cargo "+$FUZZ_TOOLCHAIN" fuzz run --debug-assertions "$target" -- \
     -max_total_time="$seconds" -rss_limit_mb="$RSS_LIMIT_MB" -malloc_limit_mb="$RSS_LIMIT_MB" \
     -timeout="$TIMEOUT_S" -max_len="$(max_len_of "$target")" -print_final_stats=1 >"$output" 2>&1 \
@@ -214,10 +218,33 @@ for target in "${targets[@]}"; do
     crashes="failed (exit $status)"
   fi
   if [ "$crashes" != 0 ]; then
-    failed=1
     grep -m1 -E 'panicked at|ERROR: libFuzzer|SUMMARY' "$output" >&2 || tail -5 "$output" >&2
+    echo 1 >"test-output/fuzz/$target.status"
+  else
+    echo 0 >"test-output/fuzz/$target.status"
   fi
-  results+=("$(printf '%-24s %12s %8s  %s' "$target" "${executions:-?}" "$corpus" "$crashes")")
+  printf '%-24s %12s %8s  %s\n' "$target" "${executions:-?}" "$corpus" "$crashes" >"test-output/fuzz/$target.result"
+}
+
+mkdir -p test-output/fuzz
+running=0
+for target in "${targets[@]}"; do
+  rm -f "test-output/fuzz/$target.result" "test-output/fuzz/$target.status"
+  log "fuzzing $target for ${seconds}s (log: test-output/fuzz/$target.log)"
+  fuzz_one "$target" &
+  running=$((running + 1))
+  if [ "$running" -ge "$jobs" ]; then
+    wait -n || true
+    running=$((running - 1))
+  fi
+done
+wait
+
+results=()
+failed=0
+for target in "${targets[@]}"; do
+  results+=("$(cat "test-output/fuzz/$target.result" 2>/dev/null || printf '%-24s %12s %8s  %s' "$target" '?' '?' 'no result')")
+  [ "$(cat "test-output/fuzz/$target.status" 2>/dev/null || echo 1)" = 0 ] || failed=1
 done
 
 printf '\n%-24s %12s %8s  %s\n' target executions corpus crashes
