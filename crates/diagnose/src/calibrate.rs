@@ -275,7 +275,7 @@ pub fn starts_for(base: &ModelConfig, effects: &[Effect], max_measured_pa: f64) 
 }
 
 /// Bisection steps of [`stiffness_from_contact`]: the box of `ln k` (9.2 wide) to 0.001.
-const CONTACT_BISECTIONS: usize = 14;
+pub const CONTACT_BISECTIONS: usize = 14;
 
 /// `ln k` at which the simulated mean contact pressure of the most loaded fitted frame (its
 /// load over the area of cells read above the sensor threshold) equals the measured one: a
@@ -331,13 +331,13 @@ pub fn stiffness_from_contact(
 
 /// Points of the scan of `ln k` that [`calibrate`] starts from: a decade either side of the
 /// contact-area estimate (within the box), a factor 1.47 apart.
-const SCAN_POINTS: usize = 13;
+pub const SCAN_POINTS: usize = 13;
 
 /// Half-width of that scan in `ln k` (a decade).
-const SCAN_HALF_WIDTH_LN_K: f64 = std::f64::consts::LN_10;
+pub const SCAN_HALF_WIDTH_LN_K: f64 = std::f64::consts::LN_10;
 
 /// Scan points [`calibrate`] fits from: the best ones.
-const SCAN_STARTS: usize = 2;
+pub const SCAN_STARTS: usize = 2;
 
 /// The `count` start values of `ln k` among `candidates` with the smallest sums of squared
 /// residuals on the fitted frames, all else as in `base`, best first: one simulation each.
