@@ -20,19 +20,17 @@ fn scratch(name: &str, contents: &[u8]) -> PathBuf {
 
 /// Runs `stancelab contact` and returns (exit code, stderr).
 fn contact(mesh: &Path, poses: &Path, extra: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_stancelab"))
-        .arg("contact")
-        .arg("--mesh")
-        .arg(mesh)
-        .arg("--poses")
-        .arg(poses)
-        .args(extra)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    let (mesh, poses) = (mesh.to_string_lossy(), poses.to_string_lossy());
+    let mut args = vec![
+        "contact",
+        "--mesh",
+        mesh.as_ref(),
+        "--poses",
+        poses.as_ref(),
+    ];
+    args.extend_from_slice(extra);
+    let (code, _, err) = run(&args);
+    (code, err)
 }
 
 fn good_mesh() -> PathBuf {
