@@ -97,6 +97,7 @@ function peakErrors(comparison) {
  * @property {Float32Array} before residuals before, frames x rows x cols, kPa
  * @property {Float32Array} after residuals after
  * @property {Float64Array} outline the sole's plan outline, sole frame, m, `[x0, y0, ...]`
+ * @property {Float64Array} [personalOutline] the final model's personal outline (empty: none)
  */
 
 /**
@@ -106,14 +107,24 @@ function peakErrors(comparison) {
  */
 function soleSentence(d) {
   const generic = fmt(d.base.rmse_held_out_kpa);
+  const outline = d.outline ?? null;
+  const outlineText = outline === null
+    ? ''
+    : outline.kept
+      ? ` Personal outline (the plan fitted to the footprint) kept: held-out RMSE ${fmt(outline.calibration.rmse_held_out_kpa)} kPa.`
+      : ` Personal outline tried (held-out RMSE ${fmt(outline.calibration.rmse_held_out_kpa)} kPa) and not kept: it did not lower the error.`;
+  const outlineNotes = outline === null || outline.notes.length === 0 ? '' : ` ${outline.notes.join('; ')}.`;
+  const kept = outline?.kept === true;
   if (d.personalised === null || d.personalised === undefined) {
-    return `Sole: generic (the parametric sole, no relief fitted). Held-out RMSE on the generic sole ${generic} kPa.`;
+    const which = kept ? 'personal outline (no relief fitted)' : 'generic (the parametric sole, no relief fitted)';
+    return `Sole: ${which}. Held-out RMSE on the generic sole ${generic} kPa.${outlineText}${outlineNotes}`;
   }
   const personal = fmt(d.personalised.rmse_held_out_kpa);
   if (!hasRelief(d.final_model)) {
-    return `Sole: generic (no personal relief fitted better). Held-out RMSE on the generic sole ${generic} kPa, with the personal fit ${personal} kPa.`;
+    const which = kept ? 'personal outline' : 'generic';
+    return `Sole: ${which} (no personal relief fitted better). Held-out RMSE on the generic sole ${generic} kPa, with the personal fit ${personal} kPa.${outlineText}${outlineNotes}`;
   }
-  return `Sole: personalised (a plantar relief fitted with k). Held-out RMSE on the generic sole ${generic} kPa, on the personal sole ${personal} kPa.`;
+  return `Sole: personalised (a plantar relief fitted with k${kept ? ', on the personal outline' : ''}). Held-out RMSE on the generic sole ${generic} kPa, on the personal sole ${personal} kPa.${outlineText}${outlineNotes}`;
 }
 
 /**
@@ -121,22 +132,26 @@ function soleSentence(d) {
  * relief drawn over the sole's outline, with its legend.
  * @param {any} d the diagnosis JSON
  * @param {Float64Array} outline
+ * @param {Float64Array | null} personalOutline the final model's personal outline (empty: none)
  * @returns {HTMLElement}
  */
-function soleSection(d, outline) {
+function soleSection(d, outline, personalOutline) {
   const box = el('div', { class: 'diagnose-sole' });
   box.append(el('p', { 'data-role': 'sole' }, soleSentence(d)));
-  if (d.personalised === null || d.personalised === undefined) return box;
+  const shaped = personalOutline !== null && personalOutline.length >= 6;
+  if ((d.personalised === null || d.personalised === undefined) && !shaped) return box;
   const relief = d.final_model.relief ?? null;
   const canvas = /** @type {HTMLCanvasElement} */ (
     el('canvas', { class: 'relief-map', role: 'img', 'aria-label': 'personal plantar relief, seen from above, heel left' })
   );
-  const limit = drawRelief(canvas, relief, outline);
+  const limit = drawRelief(canvas, relief, outline, personalOutline);
   const ramp = /** @type {HTMLCanvasElement} */ (el('canvas', { class: 'relief-ramp', width: '160', height: '12' }));
   drawReliefRamp(ramp);
   const legend = el('div', { class: 'relief-legend' });
   legend.append(el('span', {}, `lowered \u2212${fmt(limit, 2)} mm`), ramp, el('span', {}, `+${fmt(limit, 2)} mm raised`));
-  const view = 'seen from above (heel left, toes right, the sole outlined)';
+  const view = shaped
+    ? 'seen from above (heel left, toes right; the personal outline solid, the generic one dashed)'
+    : 'seen from above (heel left, toes right, the sole outlined)';
   let caption = `Personal plantar relief of the final model, ${view}: none fitted, the sole stays the generic one.`;
   if (relief !== null) {
     const { nonzero, nodes, minMm, maxMm } = reliefSummary(relief);
@@ -231,7 +246,7 @@ export function mountDiagnosePanel(container, { getTrialBytes, onModel }) {
         ? `Named: ${named.join(', ')}. Held-out RMSE ${fmt(d.base.rmse_held_out_kpa)} -> ${fmt(d.final_calibration.rmse_held_out_kpa)} kPa.`
         : `Nothing named. Held-out RMSE ${fmt(d.base.rmse_held_out_kpa)} kPa.`;
     if (d.unexplained) status.textContent += ` Unexplained: ${d.unexplained.summary}.`;
-    results.append(soleSection(d, maps.outline));
+    results.append(soleSection(d, maps.outline, maps.personalOutline ?? null));
     for (const step of d.steps) {
       const box = el('div', { class: 'diagnose-step' });
       box.append(el('h4', {}, `${step.effect}: ${fmt(step.error_before)} -> ${fmt(step.error_after)} kPa`));

@@ -36,6 +36,7 @@ self.onmessage = async (/** @type {MessageEvent<DiagnoseRequest>} */ event) => {
       after.set(result.residualKpa(k, true), k * cells);
     }
     const outline = new Float64Array(result.soleOutlineM());
+    const personalOutline = new Float64Array(result.personalOutlineM());
     const message = {
       type: 'done',
       json: result.json(),
@@ -46,10 +47,11 @@ self.onmessage = async (/** @type {MessageEvent<DiagnoseRequest>} */ event) => {
       before,
       after,
       outline,
+      personalOutline,
     };
     result.free();
     trial.free();
-    self.postMessage(message, { transfer: [before.buffer, after.buffer, outline.buffer] });
+    self.postMessage(message, { transfer: [before.buffer, after.buffer, outline.buffer, personalOutline.buffer] });
   } catch (error) {
     self.postMessage({ type: 'error', message: error instanceof Error ? error.message : String(error) });
   }

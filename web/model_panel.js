@@ -1,8 +1,9 @@
 // The model panel: contact law and its parameters, friction, regional stiffness, as a form
 // built from the module's ModelConfig object (so keys added later appear without code here).
 // Any change re-simulates after a short pause (debounced), in the page's own session. A
-// personal plantar relief (`relief`, from the Diagnose panel) is kept whole through every
-// change: it is a raster, not a parameter to type, so it shows as one on/off switch.
+// personal plantar relief (`relief`) and personal outline (`outline`), both from the Diagnose
+// panel, are kept whole through every change: they are shapes, not parameters to type, so each
+// shows as one on/off switch.
 
 import { reliefSummary } from './relief_map.js';
 
@@ -13,11 +14,11 @@ const LAW_KINDS = ['linear', 'neptune', 'hyperelastic'];
 const FRICTION_KINDS = ['none', 'stribeck', 'neptune'];
 
 /** Keys of a ModelConfig that are data rather than parameters: no input fields. */
-const NOT_FIELDS = new Set(['relief']);
+const NOT_FIELDS = new Set(['relief', 'outline']);
 
 /**
  * Flattens the numbers and booleans of a config into dotted paths, e.g. `law.c1`, leaving out
- * the top-level keys that are data (`relief`).
+ * the top-level keys that are data (`relief`, `outline`).
  * @param {any} value
  * @param {string} prefix
  * @param {[string, number | boolean][]} out
@@ -99,6 +100,8 @@ export class ModelPanel {
     this.model = {};
     /** @type {any} the relief the switch puts back (the last model shown that had one) */
     this.relief = null;
+    /** @type {any} the outline the switch puts back (the last model shown that had one) */
+    this.outline = null;
     /** @type {ReturnType<typeof setTimeout> | undefined} */
     this.timer = undefined;
     /** Resolves when the last scheduled re-simulation has finished (tests and benchmark wait on it). */
@@ -110,10 +113,12 @@ export class ModelPanel {
    * Shows a config.
    * @param {any} model
    * @param {any} [relief] the relief the switch offers (default: the model's own)
+   * @param {any} [outline] the outline the switch offers (default: the model's own)
    */
-  show(model, relief = model?.relief ?? null) {
+  show(model, relief = model?.relief ?? null, outline = model?.outline ?? null) {
     this.model = structuredClone(model);
     this.relief = relief === null ? null : structuredClone(relief);
+    this.outline = outline === null ? null : structuredClone(outline);
     const form = this.form;
     form.replaceChildren();
     const lawKind = this.model?.law?.kind ?? 'linear';
@@ -121,19 +126,45 @@ export class ModelPanel {
       const fresh = this.hooks.defaultModel(kind);
       this.model.law = fresh.law;
       if (kind !== 'linear') this.model.regional_stiffness = false;
-      this.show(this.model, this.relief);
+      this.show(this.model, this.relief, this.outline);
       this.schedule(0);
     }));
     if (this.model.friction !== undefined) {
       const frictionKind = this.model.friction?.kind ?? 'none';
       form.append(this.kindSelect('friction-kind', 'Friction', FRICTION_KINDS, frictionKind, (kind) => {
         this.model.friction = frictionDefaults(kind);
-        this.show(this.model, this.relief);
+        this.show(this.model, this.relief, this.outline);
         this.schedule(0);
       }));
     }
     for (const [path, value] of leaves(this.model)) form.append(this.field(path, value));
+    if (this.outline !== null) form.append(this.outlineSwitch());
     if (this.relief !== null) form.append(this.reliefSwitch());
+  }
+
+  /** The on/off switch of the personal outline, with its largest change in its label. */
+  outlineSwitch() {
+    const wrap = document.createElement('div');
+    wrap.className = 'field';
+    const input = document.createElement('input');
+    input.type = 'checkbox';
+    input.id = 'model-outline';
+    input.checked = this.model.outline !== undefined && this.model.outline !== null;
+    const label = document.createElement('label');
+    label.htmlFor = input.id;
+    const w = this.outline;
+    const scales = /** @type {number[]} */ (w.scale ?? []);
+    const moved = /** @type {number[]} */ (w.along_to_m ?? []).map((to, i) => Math.abs(to - (w.along_from_m?.[i] ?? to)));
+    const widthPct = Math.max(0, ...scales.map((k) => Math.abs(k - 1) * 100));
+    const alongMm = Math.max(0, ...moved) * 1e3;
+    label.textContent = `personal outline (widths up to ${widthPct.toFixed(0)} % changed, landmarks moved up to ${alongMm.toFixed(1)} mm along)`;
+    input.addEventListener('change', () => {
+      if (input.checked) this.model.outline = structuredClone(this.outline);
+      else delete this.model.outline;
+      this.schedule(0);
+    });
+    wrap.append(input, label);
+    return wrap;
   }
 
   /** The on/off switch of the personal relief, with its size in its label. */

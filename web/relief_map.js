@@ -123,15 +123,41 @@ function drawnExtentM(relief, outlineM) {
 }
 
 /**
- * Draws the relief (and the sole outline) into `canvas`, sizing it to the drawn extent.
+ * Draws a closed outline.
+ * @param {CanvasRenderingContext2D} context
+ * @param {ArrayLike<number>} outlineM `[x0, y0, x1, y1, ...]`, m
+ * @param {(x: number) => number} px
+ * @param {(y: number) => number} py
+ */
+function strokeOutline(context, outlineM, px, py) {
+  context.beginPath();
+  context.moveTo(px(outlineM[0]), py(outlineM[1]));
+  for (let i = 2; i + 1 < outlineM.length; i += 2) context.lineTo(px(outlineM[i]), py(outlineM[i + 1]));
+  context.closePath();
+  context.stroke();
+}
+
+/**
+ * Draws the relief (and the sole outline) into `canvas`, sizing it to the drawn extent. With a
+ * personal outline the generic one is drawn dashed and grey under it.
  * @param {HTMLCanvasElement} canvas
  * @param {Relief | null} relief null: the outline alone (a model without a relief)
  * @param {ArrayLike<number> | null} outlineM sole outline in the sole frame, m, `[x0, y0, x1, y1, ...]`
+ * @param {ArrayLike<number> | null} [personalM] the personal outline, same frame (null or empty: none)
  * @returns {number} the scale's limit, mm (the legend's)
  */
-export function drawRelief(canvas, relief, outlineM) {
+export function drawRelief(canvas, relief, outlineM, personalM = null) {
+  const personal = personalM !== null && personalM.length >= 6 ? personalM : null;
   const limitMm = relief === null ? 1 : reliefSummary(relief).limitMm;
-  const { x0, x1, y0, y1 } = drawnExtentM(relief, outlineM);
+  const extent = drawnExtentM(relief, outlineM);
+  if (personal !== null) {
+    const more = drawnExtentM(null, personal);
+    extent.x0 = Math.min(extent.x0, more.x0);
+    extent.y0 = Math.min(extent.y0, more.y0);
+    extent.x1 = Math.max(extent.x1, more.x1);
+    extent.y1 = Math.max(extent.y1, more.y1);
+  }
+  const { x0, x1, y0, y1 } = extent;
   canvas.width = Math.ceil((x1 - x0) * PX_PER_M);
   canvas.height = Math.ceil((y1 - y0) * PX_PER_M);
   const px = (/** @type {number} */ x) => (x - x0) * PX_PER_M;
@@ -157,14 +183,18 @@ export function drawRelief(canvas, relief, outlineM) {
     );
   }
   if (outlineM !== null && outlineM.length >= 6) {
-    context.beginPath();
-    context.moveTo(px(outlineM[0]), py(outlineM[1]));
-    for (let i = 2; i + 1 < outlineM.length; i += 2) context.lineTo(px(outlineM[i]), py(outlineM[i + 1]));
-    context.closePath();
+    context.lineWidth = personal === null ? 1.5 : 1;
+    context.strokeStyle = personal === null ? '#333' : '#888';
+    context.setLineDash(personal === null ? [] : [4, 3]);
+    strokeOutline(context, outlineM, px, py);
+    context.setLineDash([]);
+  }
+  if (personal !== null) {
     context.lineWidth = 1.5;
     context.strokeStyle = '#333';
-    context.stroke();
+    strokeOutline(context, personal, px, py);
   }
+  canvas.dataset.personalOutline = String(personal !== null);
   canvas.dataset.limitMm = String(limitMm);
   return limitMm;
 }

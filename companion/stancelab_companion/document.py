@@ -54,6 +54,35 @@ class Ankle:
 
 
 @dataclass
+class Outline:
+    """A personal outline (`model.config.outline`, crates/core OutlineWarp): a stretch along the
+    foot (knots `along_from_m` -> `along_to_m`, piecewise linear, rigid beyond the end knots),
+    then at each stretched station the cross-section `y -> shift + scale * y` (linear between
+    stations, held beyond them)."""
+
+    along_from_m: np.ndarray  # (knots,), may be empty
+    along_to_m: np.ndarray  # (knots,)
+    stations_m: np.ndarray  # (stations,)
+    shift_m: np.ndarray  # (stations,)
+    scale: np.ndarray  # (stations,)
+
+    def undo(self, xy_m: np.ndarray) -> np.ndarray:
+        """The generic sole's plan points (n, 2) that the warp moved to `xy_m`, m."""
+        xy = np.asarray(xy_m, dtype=float)
+        shift = np.interp(xy[:, 0], self.stations_m, self.shift_m)
+        scale = np.interp(xy[:, 0], self.stations_m, self.scale)
+        y = (xy[:, 1] - shift) / scale
+        x = xy[:, 0].copy()
+        f, t = self.along_from_m, self.along_to_m
+        if len(f) >= 2:
+            x = np.interp(xy[:, 0], t, f)
+            before, after = xy[:, 0] < t[0], xy[:, 0] > t[-1]
+            x[before] = xy[before, 0] - t[0] + f[0]
+            x[after] = xy[after, 0] - t[-1] + f[-1]
+        return np.column_stack([x, y])
+
+
+@dataclass
 class Relief:
     """A personal plantar relief (`model.config.relief`): heights over the foot frame, m,
     positive raised, read bilinearly between nodes and zero outside them (crates/core
@@ -118,21 +147,25 @@ class Results:
     instants: list = field(default_factory=list)  # [(name, t_s)]
     ankle: Optional[Ankle] = None
     relief: Optional[Relief] = None  # the model's; `positions_m` already include it
+    outline: Optional[Outline] = None  # the model's; `positions_m` already include it
 
     @property
     def generic_positions_m(self) -> np.ndarray:
-        """The sole without the model's relief: the relief moves vertices only in z, by its
-        height under them (RESULTS.md, `model.config.relief`)."""
-        if self.relief is None:
-            return self.positions_m
+        """The sole without the model's relief and outline: the relief moves vertices only in
+        z, by its height under them, after the outline moved them in plan (RESULTS.md,
+        `model.config.relief`, `model.config.outline`)."""
         out = self.positions_m.copy()
-        out[:, 2] -= self.relief.height_m(self.positions_m[:, :2])
+        if self.relief is not None:
+            out[:, 2] -= self.relief.height_m(self.positions_m[:, :2])
+        if self.outline is not None:
+            out[:, :2] = self.outline.undo(out[:, :2])
         return out
 
     @property
     def label(self) -> str:
         """Menu label: model (`+ relief` with a personal relief), subject and file."""
         relief = " + relief" if self.relief is not None and self.relief.nonzero > 0 else ""
+        relief = (" + outline" if self.outline is not None else "") + relief
         return f"{self.model_name}{relief} · {self.subject} ({Path(self.path).name})"
 
 
@@ -209,6 +242,31 @@ def _relief(config: Any) -> Optional[Relief]:
     if rows < 0 or cols < 0 or heights.shape != (rows * cols,):
         raise ResultsFileError(f"`{where}.heights_m` has {heights.size} entries, expected rows x cols = {rows} x {cols}")
     return Relief(origin_m=origin, pitch_m=pitch, heights_m=heights.reshape(rows, cols))
+
+
+def _outline(config: Any) -> Optional[Outline]:
+    """The outline of a model config, or None; checked like the rest of the document."""
+    if not isinstance(config, dict) or config.get("outline") is None:
+        return None
+    where = "model.config.outline"
+    o = config["outline"]
+    if not isinstance(o, dict):
+        raise ResultsFileError(f"`{where}` must be an object")
+    arrays = {
+        key: _array(o.get(key, []), f"{where}.{key}", float)
+        for key in ("along_from_m", "along_to_m", "stations_m", "shift_m", "scale")
+    }
+    n = arrays["stations_m"].shape
+    if n[0] < 2 or arrays["shift_m"].shape != n or arrays["scale"].shape != n:
+        raise ResultsFileError(f"`{where}` needs at least 2 stations with one shift and one scale each")
+    if arrays["along_from_m"].shape != arrays["along_to_m"].shape:
+        raise ResultsFileError(f"`{where}.along_to_m` needs one target per knot of `along_from_m`")
+    if not all(np.all(np.isfinite(a)) for a in arrays.values()) or not np.all(arrays["scale"] > 0):
+        raise ResultsFileError(f"`{where}` holds a value that is not finite, or a scale that is not positive")
+    for key in ("stations_m", "along_from_m", "along_to_m"):
+        if np.any(np.diff(arrays[key]) <= 0):
+            raise ResultsFileError(f"`{where}.{key}` must be strictly ascending")
+    return Outline(**arrays)
 
 
 def parse_results(doc: Any, path: str = "<results>") -> Results:
@@ -296,6 +354,7 @@ def parse_results(doc: Any, path: str = "<results>") -> Results:
 
     config = _get(model, "config", "model")
     relief = _relief(config)
+    outline = _outline(config)
     return Results(
         path=path,
         trial_file=str(_get(trial, "file", "trial")),
@@ -322,6 +381,7 @@ def parse_results(doc: Any, path: str = "<results>") -> Results:
         instants=instants,
         ankle=ankle,
         relief=relief,
+        outline=outline,
     )
 
 

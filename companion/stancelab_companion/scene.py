@@ -103,10 +103,11 @@ def relief_summary(results: Results) -> str:
     """One line naming the sole of a document: generic, or personalised with its relief's
     nodes and range (mm)."""
     relief = results.relief
+    outline = ", personal outline" if results.outline is not None else ""
     if relief is None or relief.nonzero == 0:
-        return "sole: generic (parametric)"
+        return "sole: personal outline, no relief" if outline else "sole: generic (parametric)"
     lo, hi = float(relief.heights_m.min()) * 1000.0, float(relief.heights_m.max()) * 1000.0
-    return f"sole: personalised, relief {lo:+.1f} to {hi:+.1f} mm over {relief.nonzero} nodes"
+    return f"sole: personalised, relief {lo:+.1f} to {hi:+.1f} mm over {relief.nonzero} nodes{outline}"
 
 
 def vertex_relief_m(results: Results) -> np.ndarray:
@@ -230,18 +231,22 @@ class Companion:
 
     def _show_relief(self, doc: Results) -> None:
         """The relief's controls and the generic sole's wireframe, for a document whose model
-        has a personal relief; removed otherwise."""
-        self.personal = doc.relief is not None and doc.relief.nonzero > 0
-        self.sole_colour.visible = self.personal
+        has a personal relief or outline (the colour switch only with a relief); removed
+        otherwise."""
+        has_relief = doc.relief is not None and doc.relief.nonzero > 0
+        self.personal = has_relief or doc.outline is not None
+        self.sole_colour.visible = has_relief
         self.show_generic.visible = self.personal
         for handle in self._generic.values():
             handle.remove()
         self._generic = {}
-        if not self.personal:
+        if not has_relief:
             self.sole_colour_value = SOLE_COLOURS[0]
+        if not self.personal:
             return
-        # The page's scale: the largest node height, on 1-2-5 mm steps.
-        self.relief_limit_mm = nice_limit_mm(float(np.max(np.abs(doc.relief.heights_m))) * 1000.0)
+        if has_relief:
+            # The page's scale: the largest node height, on 1-2-5 mm steps.
+            self.relief_limit_mm = nice_limit_mm(float(np.max(np.abs(doc.relief.heights_m))) * 1000.0)
         self.vertex_relief_m = vertex_relief_m(doc)
         generic = doc.generic_positions_m
         for seg, name in ((0, "foot"), (1, "toes")):

@@ -203,3 +203,50 @@ test('a failing diagnosis leaves the open trial and the current model as they ar
   assert.deepEqual(problems.filter((p) => !p.includes('the worker could not start')), []);
   await page.close();
 });
+
+test('a kept personal outline is named, drawn over the dashed generic one, and reaches the model panel', async () => {
+  const { page, problems } = await openViewer();
+  // A worker that answers as the module does when the diagnosis ended on a personal outline
+  // and no relief: the diagnosis JSON, the final model with its outline, the generic and the
+  // personal outline of the sole (an ellipse 0.26 x 0.09 m and the same 10 % wider).
+  const worker = `self.onmessage = () => {
+    const n = 64, generic = new Float64Array(2 * n), personal = new Float64Array(2 * n);
+    for (let i = 0; i < n; i += 1) {
+      const a = (2 * Math.PI * i) / n;
+      generic[2 * i] = personal[2 * i] = 0.13 + 0.13 * Math.cos(a);
+      generic[2 * i + 1] = 0.045 * Math.sin(a);
+      personal[2 * i + 1] = 0.0495 * Math.sin(a);
+    }
+    const outline = { stations_m: [0.02, 0.24], shift_m: [0, 0], scale: [1.1, 1.1] };
+    const calibration = { rmse_held_out_kpa: 4.2 };
+    const d = {
+      steps: [], no_missing_effect: false, unexplained: null, personalised: null,
+      base: { rmse_held_out_kpa: 6.5 }, final_calibration: calibration,
+      outline: { warp: outline, calibration, kept: true, generic_bands: [],
+        notes: ['outline kept generic at 25-58 % of the foot\\'s length: not in full contact across (arch, toes)'] },
+      final_model: { outline },
+    };
+    self.postMessage({ type: 'done', json: JSON.stringify(d), finalModel: JSON.stringify({ outline }), rows: 2, cols: 2,
+      frames: 1, before: new Float32Array(4), after: new Float32Array(4), outline: generic, personalOutline: personal });
+  };`;
+  await page.route('**/web/diagnose_worker.js', (route) => route.fulfill({ contentType: 'text/javascript', body: worker }));
+  await page.click('#tab-diagnose');
+  await page.locator('#panel-diagnose button', { hasText: 'Diagnose' }).click();
+  const sole = page.locator('#panel-diagnose [data-role="sole"]');
+  await sole.waitFor({ timeout: 30_000 });
+  const text = (await sole.textContent()) ?? '';
+  assert.match(text, /^Sole: personal outline \(no relief fitted\)\. Held-out RMSE on the generic sole 6\.5 kPa\. Personal outline \(the plan fitted to the footprint\) kept: held-out RMSE 4\.2 kPa\. outline kept generic at 25-58 %/);
+  const canvas = page.locator('#panel-diagnose canvas.relief-map');
+  assert.equal(await canvas.getAttribute('data-personal-outline'), 'true');
+  // The wider personal ellipse sets the extent: 0.26 m + margins across, 0.099 m + margins up.
+  const size = await canvas.evaluate((c) => [/** @type {HTMLCanvasElement} */ (c).width, /** @type {HTMLCanvasElement} */ (c).height]);
+  assert.ok(size[1] > 0.099 * 1200 && size[1] < 0.099 * 1200 + 60, `${size}`);
+  assert.match((await page.locator('#panel-diagnose .relief-figure figcaption').textContent()) ?? '', /the personal outline solid, the generic one dashed/);
+  // The final model reached the page with its outline, shown as a switch that is on.
+  await page.waitForFunction(() => /** @type {any} */ (window).stancelab.viewer.modelPanel.model.outline !== undefined, undefined, { timeout: 30_000 });
+  const toggle = page.locator('#model-outline');
+  assert.equal(await toggle.isChecked(), true);
+  assert.match((await page.locator('label[for="model-outline"]').textContent()) ?? '', /^personal outline \(widths up to 10 % changed/);
+  assert.deepEqual(problems, []);
+  await page.close();
+});

@@ -41,6 +41,7 @@ use crate::error::DiagnoseError;
 use crate::lm::LmOptions;
 use crate::noise::{data_noise, explained_share, sign_flip_p, DataNoise};
 use crate::objective::Objective;
+use crate::outline::{fit_outline, OutlineFit};
 use crate::params::{Effect, Param};
 use crate::shape::{fit_shape, ShapeOptions};
 use crate::signatures::{signatures, Signatures, CEILING_EVIDENT_READINGS};
@@ -93,11 +94,14 @@ pub enum SoleShape {
     /// The prepared sole as it is (the parametric sole of the subject's size).
     Generic,
     /// The prepared sole, and when the catalogue explains nothing of what it leaves above
-    /// the noise floor, a personal plantar relief fitted with `k` ([`crate::shape::fit_shape`]:
+    /// the noise floor, first a personal outline fitted to the footprint ([`crate::outline`])
+    /// and, if still nothing does, a personal plantar relief fitted with `k` ([`crate::shape::fit_shape`]:
     /// the foot's own arch, heads and toe pads) and the search resumed from it. The catalogue
     /// comes first because its effects have a few parameters and the relief hundreds: a relief
     /// fitted first takes up geometry offsets, thickness-following stiffness and toe flexion
-    /// (on the project's own hidden-effect suite it hid all three).
+    /// (on the project's own hidden-effect suite it hid all three). The outline likewise: fitted
+    /// before the catalogue it took up part of a hidden geometry offset paired with regional
+    /// stiffness, and neither was named.
     #[default]
     Personalised,
 }
@@ -252,6 +256,12 @@ pub struct Diagnosis {
     /// went on from it when it lowered the held-out error; otherwise the model stayed on the
     /// parametric sole (`final_model` has no relief).
     pub personalised: Option<Calibration>,
+    /// The personal outline ([`SoleShape::Personalised`]): when the parametric sole left a
+    /// misfit above the floor that no effect explained, the sole's plan fitted to the measured
+    /// footprint ([`crate::outline`]), before any relief; the search resumed from it when it
+    /// lowered the held-out error (`kept`). `None` when it was not needed, on the generic sole,
+    /// or when no band of the footprint could be measured.
+    pub outline: Option<OutlineFit>,
     /// Effects named, in order.
     pub steps: Vec<Step>,
     /// The last step's test and candidates (why the workflow stopped).
@@ -599,8 +609,7 @@ pub fn diagnose_with_progress(
         objective.threshold_pa,
     );
     let base = calibrate_base(&forward, &objective, model, options, progress)?;
-    let mut personalised: Option<Calibration> = None;
-    let mut relief_kept = false;
+    let mut shapes = Shapes::default();
     let mut current = base.clone();
     let mut steps = Vec::new();
     loop {
@@ -666,17 +675,12 @@ pub fn diagnose_with_progress(
             .map(|((c, next), _)| (c.clone(), next));
         let Some((best, next)) = chosen else {
             // Nothing in the catalogue explains what the parametric sole leaves above the floor:
-            // fit the foot's own relief and look again from it if it lowers the held-out error,
-            // as an effect must (it can fit the fitted frames' push-off and not hold between).
+            // fit the foot's own shape and look again from it if it lowers the held-out error.
             let above = current.rmse_held_out_kpa > options.floor_factor * noise.floor_kpa;
-            // (Tried once: `personalised` is set when a relief was fitted; without one the
-            // diagnosis returns below.)
-            if options.sole == SoleShape::Personalised && personalised.is_none() && above {
-                personalised = personal_sole(&forward, &objective, &current, options, progress)?;
-                let held = current.rmse_held_out_kpa;
-                if let Some(shaped) = personalised.as_ref().filter(|s| s.rmse_held_out_kpa < held) {
-                    relief_kept = true;
-                    current = shaped.clone();
+            if options.sole == SoleShape::Personalised && above {
+                let shared = (&forward, &objective, options);
+                if let Some(shaped) = shapes.next(shared, &current, progress)? {
+                    current = shaped;
                     continue;
                 }
             }
@@ -697,13 +701,14 @@ pub fn diagnose_with_progress(
                 final_model: current.model.clone(),
                 final_calibration: current,
                 base,
-                personalised,
+                personalised: shapes.personalised,
+                outline: shapes.outline,
                 simulations: forward.simulations(),
             });
         };
         // The relief was fitted without the named effect and may have taken up part of it:
         // refit it with the effect in (the effect's parameters refitted with k on it).
-        let next = if relief_kept {
+        let next = if shapes.relief_kept {
             reshape(&forward, &objective, next, options)?
         } else {
             next
@@ -716,6 +721,56 @@ pub fn diagnose_with_progress(
             evidence: ev,
         });
         current = next;
+    }
+}
+
+/// The personal shapes tried when the catalogue explains nothing above the floor, each once:
+/// first the outline (the plan, measured from the footprint), then the relief.
+#[derive(Default)]
+struct Shapes {
+    outline_tried: bool,
+    outline: Option<OutlineFit>,
+    /// Set when a relief was fitted.
+    personalised: Option<Calibration>,
+    relief_kept: bool,
+}
+
+impl Shapes {
+    /// The next shape's calibration when it lowers the held-out error of `current` (the
+    /// search resumes from it), `None` when no shape is left to try or none helped. A shape can
+    /// fit the fitted frames' push-off and not hold between, so the held-out frames judge it
+    /// as they judge an effect.
+    fn next(
+        &mut self,
+        (forward, objective, options): (&Forward<'_>, &Objective, &DiagnoseOptions),
+        current: &Calibration,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<Option<Calibration>, DiagnoseError> {
+        if !self.outline_tried {
+            self.outline_tried = true;
+            progress(&Progress {
+                step: current.effects.len(),
+                stage: "fitting the personal outline".into(),
+                fraction_of_step: 0.25,
+            });
+            self.outline = fit_outline(forward, objective, current, &options.calibrate.lm)?;
+            if let Some(fit) = self.outline.as_ref().filter(|o| o.kept) {
+                return Ok(Some(fit.calibration.clone()));
+            }
+        }
+        if self.personalised.is_none() {
+            self.personalised = personal_sole(forward, objective, current, options, progress)?;
+            let held = current.rmse_held_out_kpa;
+            if let Some(shaped) = self
+                .personalised
+                .as_ref()
+                .filter(|s| s.rmse_held_out_kpa < held)
+            {
+                self.relief_kept = true;
+                return Ok(Some(shaped.clone()));
+            }
+        }
+        Ok(None)
     }
 }
 

@@ -21,6 +21,7 @@ pub mod error;
 pub mod lm;
 pub mod noise;
 pub mod objective;
+pub mod outline;
 pub mod params;
 mod report;
 pub mod shape;

@@ -67,11 +67,18 @@ impl PreparedTrial {
         contact: &ContactModel,
         per_element: PerElement,
     ) -> Result<StanceResult, PipelineError> {
+        let moved;
+        let loads = if model.moves_landmarks() {
+            moved = self.loads_on(shaped.0);
+            &moved
+        } else {
+            self.loads()
+        };
         simulate_sole_stance(
             contact,
             shaped.0,
             shaped.1,
-            &model.effects.loads(self.loads()),
+            &model.effects.loads(loads),
             per_element,
         )
         .at("simulating the stance")

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 
-use stancelab_core::geometry::{ContactElements, ReliefMap, SoleMesh};
+use stancelab_core::geometry::{ContactElements, OutlineWarp, ReliefMap, SoleMesh};
 use stancelab_core::laws::{
     ContactModel, ElementProperties, Friction, LinearSpringDamper, NormalLaw, RegionalModuli,
 };
@@ -40,6 +40,10 @@ pub struct ModelConfig {
     /// `None` simulates the prepared sole as it is.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub relief: Option<ReliefMap>,
+    /// The personal outline: the prepared sole's plan reshaped before the relief is added
+    /// ([`SoleMesh::with_outline`]); `None` keeps the prepared sole's outline.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub outline: Option<OutlineWarp>,
 }
 
 impl Default for ModelConfig {
@@ -53,6 +57,7 @@ impl Default for ModelConfig {
             regional_stiffness: false,
             effects: Effects::default(),
             relief: None,
+            outline: None,
         }
     }
 }
@@ -70,25 +75,45 @@ impl ModelConfig {
         }
     }
 
-    /// `sole` with this model's relief added, and its contact elements (the given ones when
-    /// there is no relief).
+    /// True when the model reshapes the prepared sole's plan (an outline that is not the
+    /// identity), which moves its landmarks and so the marker start poses.
+    #[must_use]
+    pub fn moves_landmarks(&self) -> bool {
+        self.outline.as_ref().is_some_and(|w| !w.is_identity())
+    }
+
+    /// `sole` with this model's outline and relief applied, and its contact elements (the
+    /// given ones when the model has neither).
     ///
     /// # Errors
-    /// [`PipelineError::Model`] for a relief height out of range; the contact elements' errors.
+    /// [`PipelineError::Model`] for an outline or relief out of range; the contact elements'
+    /// errors.
     pub fn shaped_sole<'a>(
         &self,
         sole: &'a SoleMesh,
         elements: &'a ContactElements,
     ) -> Result<(Cow<'a, SoleMesh>, Cow<'a, ContactElements>), PipelineError> {
-        let Some(relief) = self.relief.as_ref().filter(|r| !r.is_zero()) else {
+        let outline = self.outline.as_ref().filter(|w| !w.is_identity());
+        let relief = self.relief.as_ref().filter(|r| !r.is_zero());
+        if outline.is_none() && relief.is_none() {
             return Ok((Cow::Borrowed(sole), Cow::Borrowed(elements)));
-        };
-        relief.validate().map_err(|e| PipelineError::Model {
-            reason: format!("the model's relief: {e}"),
-        })?;
-        let shaped = sole.with_relief(relief);
-        let elements = ContactElements::from_sole(&shaped).at("contact elements of the relief")?;
-        Ok((Cow::Owned(shaped), Cow::Owned(elements)))
+        }
+        let mut shaped = Cow::Borrowed(sole);
+        if let Some(warp) = outline {
+            warp.validate().map_err(|e| PipelineError::Model {
+                reason: format!("the model's outline: {e}"),
+            })?;
+            shaped = Cow::Owned(shaped.with_outline(warp));
+        }
+        if let Some(relief) = relief {
+            relief.validate().map_err(|e| PipelineError::Model {
+                reason: format!("the model's relief: {e}"),
+            })?;
+            shaped = Cow::Owned(shaped.with_relief(relief));
+        }
+        let elements =
+            ContactElements::from_sole(&shaped).at("contact elements of the shaped sole")?;
+        Ok((shaped, Cow::Owned(elements)))
     }
 
     /// The contact model of `sole`'s elements.

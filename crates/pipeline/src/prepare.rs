@@ -217,12 +217,22 @@ impl PreparedTrial {
         }
         let elements = ContactElements::from_sole(&sole).at("contact elements")?;
         let mut out = self.clone();
-        for load in &mut out.loads {
-            (load.start, load.mtp_angle_rad) = self.start_poses.at(&sole, load.t_s);
-        }
+        out.loads = self.loads_on(&sole);
         out.sole = sole;
         out.elements = elements;
         Ok(out)
+    }
+}
+
+impl PreparedTrial {
+    /// The loads with every start pose found again on `sole` (a sole of this foot whose
+    /// landmarks moved, as a personal outline moves them).
+    pub(crate) fn loads_on(&self, sole: &SoleMesh) -> Vec<LoadFrame> {
+        let mut loads = self.loads.clone();
+        for load in &mut loads {
+            (load.start, load.mtp_angle_rad) = self.start_poses.at(sole, load.t_s);
+        }
+        loads
     }
 }
 

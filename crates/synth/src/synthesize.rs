@@ -138,6 +138,9 @@ pub fn synthesize_hidden(
     model.validate()?;
     hidden_check(hidden)?;
     let mut sole = SoleMesh::generate(&model.foot.sole_params())?;
+    if let Some(warp) = &hidden.outline {
+        sole = sole.with_outline(warp);
+    }
     if let Some(relief) = &hidden.relief {
         sole = sole.with_relief(relief);
     }
@@ -375,6 +378,15 @@ fn hidden_check(hidden: &HiddenEffects) -> Result<(), SynthError> {
                 "hidden relief",
                 f64::NAN,
                 "a relief raster within +-0.02 m (ReliefMap::validate)",
+            )
+        })?;
+    }
+    if let Some(warp) = &hidden.outline {
+        warp.validate().map_err(|_| {
+            crate::error::parameter(
+                "hidden outline",
+                f64::NAN,
+                "an outline warp with scales within 0.5-2 and shifts within +-0.03 m (OutlineWarp::validate)",
             )
         })?;
     }

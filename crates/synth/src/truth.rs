@@ -303,4 +303,9 @@ pub struct HiddenEffects {
     /// a foot whose arch, heads or toe pads are not the parametric sole's.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub relief: Option<stancelab_core::geometry::ReliefMap>,
+    /// A plan-view reshaping of the truth sole, applied before the relief
+    /// ([`stancelab_core::geometry::SoleMesh::with_outline`]): a foot whose heel, arch band or
+    /// forefoot is wider, narrower or set further across than the parametric sole's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub outline: Option<stancelab_core::geometry::OutlineWarp>,
 }

@@ -21,6 +21,7 @@ pub struct DiagnoseResult {
     before_kpa: Vec<f32>,
     after_kpa: Vec<f32>,
     sole_outline_m: Vec<f64>,
+    personal_outline_m: Vec<f64>,
 }
 
 fn residuals_kpa(
@@ -67,6 +68,15 @@ pub fn run(
         ..prepared.stance().end.min(prepared.measured().frame_count()))
         .collect();
     let final_model_json = serde_json::to_string(&d.final_model).map_err(|e| e.to_string())?;
+    let personal_outline_m = match &d.final_model.outline {
+        Some(warp) if !warp.is_identity() => prepared
+            .sole()
+            .outline
+            .iter()
+            .flat_map(|p| warp.apply(*p).to_array())
+            .collect(),
+        _ => Vec::new(),
+    };
     let reported = d.report(&prepared).map_err(|e| e.to_string())?;
     let before_kpa = residuals_kpa(&prepared, &reported.before, &frames)?;
     let after_kpa = residuals_kpa(&prepared, &reported.after, &frames)?;
@@ -86,6 +96,7 @@ pub fn run(
         before_kpa,
         after_kpa,
         sole_outline_m,
+        personal_outline_m,
     })
 }
 
@@ -156,6 +167,15 @@ impl DiagnoseResult {
     #[must_use]
     pub fn sole_outline_m(&self) -> Vec<f64> {
         self.sole_outline_m.clone()
+    }
+
+    /// The final model's personal outline ([`ModelConfig::outline`] applied to the prepared
+    /// sole's outline), in the same frame and order as [`DiagnoseResult::sole_outline_m`];
+    /// empty when the final model keeps the generic outline. The relief lies on this sole.
+    #[wasm_bindgen(js_name = personalOutlineM)]
+    #[must_use]
+    pub fn personal_outline_m(&self) -> Vec<f64> {
+        self.personal_outline_m.clone()
     }
 
     /// Residual map (kPa) of stance frame `k` before (`after = false`) or after the named

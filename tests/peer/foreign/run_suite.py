@@ -152,6 +152,8 @@ def main():
         row["base_rmse"] = diag["base"]["rmse_held_out_kpa"]
         pers = diag.get("personalised")
         row["personalised_rmse"] = pers["rmse_held_out_kpa"] if pers else None
+        outline = diag.get("outline")
+        row["outline"] = None if not outline else ("kept" if outline.get("kept") else "not kept")
         row["final_rmse"] = diag["final_calibration"]["rmse_held_out_kpa"]
         row["noise_est_kpa"] = diag["base"].get("noise_sd_kpa")
         row["noise_floor_kpa"] = (diag.get("stop") or {}).get("noise_floor_kpa")
@@ -240,6 +242,8 @@ def render(rows, a, total_s, work):
         b, f = [x[0] for x in floor_ratios], [x[1] for x in floor_ratios]
         L.append(f"| held-out RMSE / data noise floor: generic sole before any effect -> final (goal <= 1.5x) | "
                  f"{min(b):.1f}-{max(b):.1f}x (median {med(b):.1f}x) -> {min(f):.1f}-{max(f):.1f}x (median {med(f):.1f}x) |")
+    L.append(f"| personal outline fitted / kept (the generic sole left an unexplained misfit) | "
+             f"{sum(1 for r in ok if r.get('outline'))} / {len(ok)}, {sum(1 for r in ok if r.get('outline') == 'kept')} |")
     L.append(f"| personal relief fitted (the generic sole left an unexplained misfit) | "
              f"{sum(1 for r in ok if r.get('personalised_rmse') is not None)} / {len(ok)} |")
     L.append(f"| trials reported `unexplained` (all / no-effect trials) | {len(unexplained)} / {len(ok)}, "

@@ -227,6 +227,18 @@ def unexplained_cell(u):
     return f"{u.get('region') or 'n/a'}, {when}, {fmt(u.get('ratio_to_floor'), 1)}x floor"
 
 
+def outline_cell(outline):
+    """The personal outline the diagnosis tried: kept or not, its largest width change and
+    stretch, or "none" when none was tried."""
+    if not outline:
+        return "none"
+    warp = outline.get("warp") or {}
+    widths = max((abs(k - 1.0) for k in warp.get("scale") or []), default=0.0)
+    moved = max((abs(b - a) for a, b in zip(warp.get("along_from_m") or [], warp.get("along_to_m") or [])), default=0.0)
+    state = "kept" if outline.get("kept") else "not kept"
+    return f"{state}, widths {100 * widths:.0f} %, stretch {1e3 * moved:.1f} mm"
+
+
 def relief_cell(relief):
     """The final model's personal relief: its raster and largest height, or "none"."""
     if not relief or not relief.get("heights_m"):
@@ -463,6 +475,7 @@ def collect_stance(cli, path, k, stance, missing):
             if (base.get("parameters") or {}).get("stiffness_pa_per_m") is None
             else base["parameters"]["stiffness_pa_per_m"]["value"] / 1e6,
             "final_model": dg.get("final_model"),
+            "outline": outline_cell(dg.get("outline")),
         }
     )
     for key, what in [
@@ -686,6 +699,7 @@ def render_report(run):
                         f"{fmt(s['foot_length_mm'], 1)} x {fmt(s['foot_width_mm'], 1)}",
                         ", ".join(s["effects"]) or "none",
                         unexplained_cell(u),
+                        s.get("outline") or "none",
                         relief_cell((s.get("final_model") or {}).get("relief")),
                         fmt(s["base_rmse_kpa"], 1),
                         fmt(s["final_rmse_kpa"], 1),
@@ -705,6 +719,7 @@ def render_report(run):
                         "foot L x W, mm",
                         "effects named",
                         "unexplained (region, tenth, ratio)",
+                        "personal outline",
                         "personal relief",
                         "base RMSE, kPa",
                         "final RMSE, kPa",

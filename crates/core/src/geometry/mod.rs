@@ -8,4 +8,4 @@ pub mod sole;
 
 pub use elements::{Cluster, ContactElements};
 pub use mesh::TriMesh;
-pub use sole::{Region, ReliefMap, Segment, Side, SoleMesh, SoleParams, Subarea};
+pub use sole::{OutlineWarp, Region, ReliefMap, Segment, Side, SoleMesh, SoleParams, Subarea};

@@ -20,6 +20,7 @@ mod outline;
 pub use outline::{contains as ring_contains, ring_distance};
 mod relief;
 mod shape;
+mod warp;
 
 use glam::{DQuat, DVec2, DVec3};
 use serde::{Deserialize, Serialize};
@@ -29,6 +30,7 @@ use crate::geometry::TriMesh;
 
 use relief::{Anatomy, REFERENCE_LENGTH_M, REFERENCE_WIDTH_M};
 pub use shape::ReliefMap;
+pub use warp::OutlineWarp;
 
 /// Which foot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]

@@ -6,7 +6,7 @@
 
 #![allow(dead_code)]
 
-use stancelab_core::geometry::{ReliefMap, Side};
+use stancelab_core::geometry::{OutlineWarp, ReliefMap, Side};
 
 use stancelab_core::laws::{LinearSpringDamper, NeptunePowerLaw, NormalLaw};
 use stancelab_diagnose::{diagnose, DiagnoseOptions, Diagnosis, Effect, Forward, Objective};
@@ -248,9 +248,21 @@ pub fn run_with_relief(
     options: &DiagnoseOptions,
     relief: Option<&ReliefMap>,
 ) -> Result<Outcome, String> {
+    run_with_shape(case, options, relief, None)
+}
+
+/// [`run`] on a truth sole reshaped by `outline` in plan and with `relief` added.
+pub fn run_with_shape(
+    case: &Case,
+    options: &DiagnoseOptions,
+    relief: Option<&ReliefMap>,
+    outline: Option<&OutlineWarp>,
+) -> Result<Outcome, String> {
     let (truth, mut hidden, mut truth_model) = build(case);
     hidden.relief = relief.cloned();
     truth_model.relief = relief.cloned();
+    hidden.outline = outline.cloned();
+    truth_model.outline = outline.cloned();
     let s = synthesize_hidden(&truth, &hidden, case.subject.seed)
         .map_err(|e| format!("synthesis: {e}"))?;
     // At 6 kPa the noise over the threshold keeps the total load above the stance detector's
