@@ -235,7 +235,7 @@ test('a kept personal outline is named, drawn over the dashed generic one, and r
   const sole = page.locator('#panel-diagnose [data-role="sole"]');
   await sole.waitFor({ timeout: 30_000 });
   const text = (await sole.textContent()) ?? '';
-  assert.match(text, /^Sole: personal outline \(no relief fitted\)\. Held-out RMSE on the generic sole 6\.5 kPa\. Personal outline \(the plan fitted to the footprint\) kept: held-out RMSE 4\.2 kPa\. outline kept generic at 25-58 %/);
+  assert.match(text, /^Sole: personal outline \(no relief fitted\)\. Held-out RMSE on the generic sole 6\.50 kPa\. Personal outline \(the plan fitted to the footprint\) kept: held-out RMSE 4\.20 kPa\. outline kept generic at 25-58 %/);
   const canvas = page.locator('#panel-diagnose canvas.relief-map');
   assert.equal(await canvas.getAttribute('data-personal-outline'), 'true');
   // The wider personal ellipse sets the extent: 0.26 m + margins across, 0.099 m + margins up.

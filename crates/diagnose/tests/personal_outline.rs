@@ -80,3 +80,76 @@ fn a_personal_outline_fits_a_foot_of_another_plan() {
     assert!(fit.warp.validate().is_ok());
     assert_eq!(d.final_model.outline.as_ref(), Some(&fit.warp));
 }
+
+/// A partial footprint: the plate ends under the metatarsal heads (no sensor beyond 80 % of the
+/// foot's length). The outline keeps the generic sole where the footprint reaches the edge of
+/// the sensor area, says so in a note, and does not stretch the foot (its toe line is not seen).
+#[test]
+fn a_footprint_cut_by_the_plate_edge_keeps_the_generic_outline_there() {
+    use stancelab_diagnose::outline::fit_outline;
+    use stancelab_diagnose::{calibrate, Forward, Objective};
+    use stancelab_pipeline::{prepare, ModelConfig, PrepareOptions};
+    use stancelab_synth::{synthesize, TruthModel};
+
+    let (mut trial, _) = synthesize(&TruthModel::healthy_default(), 5).unwrap();
+    let whole = prepare(&trial, &PrepareOptions::default()).unwrap();
+    let (frame, length) = (*whole.frame(), whole.dims().length_m);
+    let maps = whole.measured();
+    let cut: Vec<usize> = (0..maps.cells())
+        .filter(|&c| frame.to_foot(maps.cell_centre_m(c)).x > 0.8 * length)
+        .collect();
+    let rec = &mut trial.pressure[0];
+    let cells = rec.cells();
+    for &c in &cut {
+        rec.mask[c] = false;
+        for f in 0..rec.frame_count() {
+            rec.frames_pa[f * cells + c] = 0.0;
+        }
+    }
+    let prepared = prepare(&trial, &PrepareOptions::default()).unwrap();
+    let model = ModelConfig::default();
+    let current = calibrate(&prepared, &model, &[], &Default::default()).unwrap();
+    let forward = Forward::new(&prepared);
+    let objective = Objective::new(&prepared)
+        .unwrap()
+        .with_estimated_noise(&forward, &current.model)
+        .unwrap();
+    let fit = fit_outline(&forward, &objective, &current, &Default::default())
+        .unwrap()
+        .expect("an outline of the part on the plate");
+    eprintln!(
+        "generic bands {:?}; notes {:?}",
+        fit.generic_bands, fit.notes
+    );
+    let at_edge: Vec<_> = fit
+        .generic_bands
+        .iter()
+        .filter(|b| b.reason == "sensor_edge")
+        .collect();
+    assert!(
+        !at_edge.is_empty(),
+        "no band at the sensor edge: {:?}",
+        fit.generic_bands
+    );
+    // The cut is at the front of the footprint: every band at the edge is in its front half.
+    assert!(at_edge.iter().all(|b| b.from >= 0.5), "{at_edge:?}");
+    assert!(
+        fit.notes
+            .iter()
+            .any(|n| n.contains("edge of the sensor area")),
+        "{:?}",
+        fit.notes
+    );
+    assert!(
+        fit.warp.along_from_m.is_empty(),
+        "stretched without a toe line"
+    );
+    assert!(
+        fit.notes
+            .iter()
+            .any(|n| n.starts_with("outline not stretched")),
+        "{:?}",
+        fit.notes
+    );
+    assert!(fit.warp.validate().is_ok());
+}
