@@ -154,6 +154,8 @@ class Results:
         """The sole without the model's relief and outline: the relief moves vertices only in
         z, by its height under them, after the outline moved them in plan (RESULTS.md,
         `model.config.relief`, `model.config.outline`)."""
+        if self.relief is None and self.outline is None:
+            return self.positions_m
         out = self.positions_m.copy()
         if self.relief is not None:
             out[:, 2] -= self.relief.height_m(self.positions_m[:, :2])
