@@ -2,9 +2,9 @@
 // (`stancelab diagnose --json`) is the same computation to the last bit: every
 // transcendental function goes through the pure-Rust libm on both targets (clippy.toml
 // forbids std's), and the optimiser's path does not depend on how many threads evaluate its
-// Jacobian columns. The whole report is compared, numbers exactly, except the counts of
-// contact simulations run: natively, parallel evaluations can both miss the simulation cache
-// for the same model (then one is simulated twice), which changes the work, never a result.
+// Jacobian columns. Work run side by side natively (candidates, finalists) runs on forks of
+// the simulation cache that are joined in the work's order, so even the counts of contact
+// simulations run are the same. The whole report is compared, numbers exactly.
 
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
@@ -27,23 +27,7 @@ test('the wasm diagnosis of the example trial is the native one, number for numb
   } finally {
     trial.free();
   }
-  /**
-   * Drops every `simulations` count (the work done; checked positive).
-   * @param {any} v
-   * @returns {any}
-   */
-  const withoutCounts = (v) => {
-    if (Array.isArray(v)) return v.map(withoutCounts);
-    if (v === null || typeof v !== 'object') return v;
-    return Object.fromEntries(
-      Object.entries(v)
-        .filter(([k, x]) => k !== 'simulations' || (assert.ok(x > 0, k), false))
-        .map(/** @returns {[string, any]} */ ([k, x]) => [k, withoutCounts(x)]),
-    );
-  };
   const nativeTotal = native.simulations;
-  report = withoutCounts(report);
-  native = withoutCounts(native);
   assert.equal(firstDifference(report, native, 0), null);
   assert.deepEqual(report, native);
   // The report is not trivially equal: it holds a fitted stiffness and simulations run.

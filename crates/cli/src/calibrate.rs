@@ -60,9 +60,10 @@ pub struct CalibrateArgs {
     /// biases the fit); default: the trial's sole.
     #[arg(long, value_parser = crate::finite_f64)]
     pub refinement: Option<f64>,
-    /// Where the stiffness starts: `data` (the k at which the simulated contact area of the
-    /// most loaded frame matches the measured one) or `model` (the --model's k); default:
-    /// `model` with --model, else `data`.
+    /// Where the stiffness starts: `data` (the best of a scan of k about the k at which the
+    /// simulated contact area of the most loaded frame matches the measured one) or `model`
+    /// (that scan with the --model's k among its points, so a good model k is kept and a far
+    /// one cannot trap the fit); default: `model` with --model, else `data`.
     #[arg(long, value_parser = ["data", "model"])]
     pub start: Option<String>,
     /// Most Jacobian evaluations of the optimiser; a fit that needs more is reported with

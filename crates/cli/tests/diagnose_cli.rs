@@ -150,8 +150,8 @@ fn calibrate_from_the_data_converges_and_says_so() {
     );
 }
 
-/// A fit cut short from a far start is printed with `"converged": false` and the reason, and
-/// the command exits with status 3 and one line on standard error.
+/// A fit cut short by the iteration limit is printed with `"converged": false` and the
+/// reason, and the command exits with status 3 and one line on standard error.
 #[test]
 fn calibrate_that_does_not_converge_exits_with_status_3() {
     let path = trial("far-start");
@@ -183,6 +183,43 @@ fn calibrate_that_does_not_converge_exits_with_status_3() {
     );
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(err.contains("did not converge"), "{err}");
+}
+
+/// A model start three decades from the optimum and one a decade beyond it on the other side
+/// end at the data start's k (within 1 %), converged: the model's k joins the data's scan
+/// and does not trap the fit.
+#[test]
+fn calibrate_from_far_model_starts_finds_the_data_start_k() {
+    let path = trial("far-model-starts");
+    let k_of = |args: &[&str]| {
+        let (code, out, err) = stancelab(args);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["calibration"]["converged"], true, "{}", v["calibration"]);
+        v["calibration"]["parameters"]["stiffness_pa_per_m"]["value"]
+            .as_f64()
+            .unwrap()
+    };
+    let from_data = k_of(&["calibrate", path.to_str().unwrap(), "--json"]);
+    for start in [1e4, 1e8] {
+        let model = path.with_file_name(format!("start-{start}.json"));
+        let m = serde_json::json!({
+            "law": { "kind": "linear", "stiffness_pa_per_m": start, "dissipation_s_per_m": 0.0 },
+            "friction": { "kind": "none" }
+        });
+        std::fs::write(&model, m.to_string()).unwrap();
+        let k = k_of(&[
+            "calibrate",
+            path.to_str().unwrap(),
+            "--model",
+            model.to_str().unwrap(),
+            "--json",
+        ]);
+        assert!(
+            (k / from_data - 1.0).abs() < 0.01,
+            "start {start}: k {k} vs {from_data}"
+        );
+    }
 }
 
 /// An unknown effect name is refused with the list of known ones, exit status 2.

@@ -21,7 +21,8 @@ pub enum StiffnessStart {
     /// From the data: the best of a scan of `ln k` and [`stiffness_from_contact`].
     #[default]
     Data,
-    /// From the start model's own stiffness (e.g. a diagnosis's final model).
+    /// The data's scan with the start model's own stiffness (e.g. a diagnosis's final model)
+    /// among its candidates: fitted from when it fits better than the scan's points.
     Model,
 }
 
@@ -80,7 +81,8 @@ pub struct Calibration {
     /// Why the standard errors are null, when they are.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub standard_error_note: Option<String>,
-    /// Contact simulations run.
+    /// Contact simulations run: by the fit (in a diagnosis's steps), or by the whole
+    /// calibration (from [`calibrate`]: its start and noise estimate too).
     pub simulations: usize,
     /// Sum of squared reported residuals per held-out block, kPa^2
     /// ([`Objective::held_block_sse_kpa2`]; not serialised).
@@ -369,11 +371,13 @@ fn best_starts(
 
 /// Calibrates `model`'s stiffness and the parameters of `effects` to a prepared trial.
 ///
-/// The stiffness starts where `options.stiffness_start` says: from the data, the best of a
-/// scan of `ln k` ([`SCAN_POINTS`] points a decade either side of the contact-area estimate
-/// [`stiffness_from_contact`], and that estimate), fitted from its [`SCAN_STARTS`] best points
-/// and the better fit kept; or from `model`'s own. The sensor noise is
-/// estimated at the contact-area estimate either way, so a far start cannot distort it.
+/// The stiffness starts from the best of a scan of `ln k` ([`SCAN_POINTS`] points a decade
+/// either side of the contact-area estimate [`stiffness_from_contact`], and that estimate),
+/// joined by `model`'s own stiffness when `options.stiffness_start` is
+/// [`StiffnessStart::Model`]; the fit runs from the [`SCAN_STARTS`] best and keeps the better.
+/// So a model start near the optimum is kept and a far one cannot leave the fit crawling or in
+/// a worse local minimum. The sensor noise is estimated at the contact-area estimate either
+/// way, so a far start cannot distort it.
 /// [`Calibration::converged`] says whether the fit converged.
 ///
 /// # Errors
@@ -391,21 +395,22 @@ pub fn calibrate(
     let from_data = stiffness_from_contact(&forward, &objective, model)?;
     let data_model = model_at(model, &[Param::LogStiffness], &[from_data]);
     let objective = objective.with_estimated_noise(&forward, &data_model)?;
-    let start_k = match options.stiffness_start {
-        StiffnessStart::Data => {
-            let u = unknown(Param::LogStiffness);
-            let lo = (from_data - SCAN_HALF_WIDTH_LN_K).max(u.lower);
-            let hi = (from_data + SCAN_HALF_WIDTH_LN_K).min(u.upper);
-            let mut candidates: Vec<f64> = (0..SCAN_POINTS)
-                .map(|i| lo + (hi - lo) * i as f64 / (SCAN_POINTS - 1) as f64)
-                .collect();
-            candidates.push(from_data);
-            best_starts(&forward, &objective, model, &candidates, SCAN_STARTS)?
-        }
-        StiffnessStart::Model => vec![Param::LogStiffness
-            .get(model)
-            .unwrap_or(libm::log(stancelab_pipeline::DEFAULT_STIFFNESS_PA_PER_M))],
-    };
+    let u = unknown(Param::LogStiffness);
+    let lo = (from_data - SCAN_HALF_WIDTH_LN_K).max(u.lower);
+    let hi = (from_data + SCAN_HALF_WIDTH_LN_K).min(u.upper);
+    let mut candidates: Vec<f64> = (0..SCAN_POINTS)
+        .map(|i| lo + (hi - lo) * i as f64 / (SCAN_POINTS - 1) as f64)
+        .collect();
+    candidates.push(from_data);
+    if options.stiffness_start == StiffnessStart::Model {
+        candidates.push(
+            Param::LogStiffness
+                .get(model)
+                .unwrap_or(libm::log(stancelab_pipeline::DEFAULT_STIFFNESS_PA_PER_M))
+                .clamp(u.lower, u.upper),
+        );
+    }
+    let start_k = best_starts(&forward, &objective, model, &candidates, SCAN_STARTS)?;
     let starts: Vec<Vec<f64>> = start_k
         .iter()
         .flat_map(|ln_k| {
@@ -413,5 +418,9 @@ pub fn calibrate(
             starts_for(&m, effects, objective.max_measured_pa)
         })
         .collect();
-    fit(&forward, &objective, model, effects, &starts, &options.lm)
+    let mut calibration = fit(&forward, &objective, model, effects, &starts, &options.lm)?;
+    // Every simulation of the calibration: the contact-area bisection, the noise estimate and
+    // the scan as well as the fit's.
+    calibration.simulations = forward.simulations();
+    Ok(calibration)
 }

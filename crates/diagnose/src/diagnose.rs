@@ -347,7 +347,9 @@ fn evidence(
             .filter(|e| !current.effects.contains(e))
             .filter(|e| misfit || *e == Effect::SensorSaturation)
             .collect();
-        let screen_one = |effect: Effect| -> Result<Calibration, DiagnoseError> {
+        let screen_one = |forward: &Forward<'_>,
+                          effect: Effect|
+         -> Result<Calibration, DiagnoseError> {
             let mut effects = current.effects.clone();
             effects.push(effect);
             // Screening: the stiffness and the new effect's parameters, the rest held at the
@@ -373,7 +375,7 @@ fn evidence(
                 &screen,
             )
         };
-        let screened = screen_all(&todo, screen_one, &mut |done, effect| {
+        let screened = screen_all(forward, &todo, screen_one, &mut |done, effect| {
             progress(&Progress {
                 step: current.effects.len(),
                 stage: format!("trying {}", effect.name()),
@@ -432,52 +434,62 @@ fn clipping_evident(sig: &Signatures, current: &Calibration) -> bool {
         && !current.effects.contains(&Effect::SensorSaturation)
 }
 
-/// `f` of every item, in order: in parallel on native targets (rayon), one after the other in
-/// wasm (same results).
-fn par_map<T, R, F>(items: &[T], f: F) -> Result<Vec<R>, DiagnoseError>
+/// `f` of every item, in order, each on its own [`Forward::fork`] of `forward`: in parallel on
+/// native targets (rayon), one after the other in wasm. The forks are joined in the items'
+/// order, so the results, the cache and the simulation count are the same either way.
+fn par_map<T, R, F>(forward: &Forward<'_>, items: &[T], f: F) -> Result<Vec<R>, DiagnoseError>
 where
     T: Sync,
     R: Send,
-    F: Fn(&T) -> Result<R, DiagnoseError> + Sync,
+    F: Fn(&Forward<'_>, &T) -> Result<R, DiagnoseError> + Sync,
 {
+    let forks: Vec<Forward<'_>> = items.iter().map(|_| forward.fork()).collect();
+    let one = |(fork, item): (&Forward<'_>, &T)| f(fork, item);
     #[cfg(not(target_arch = "wasm32"))]
-    {
+    let results: Vec<Result<R, DiagnoseError>> = {
         use rayon::prelude::*;
-        items.par_iter().map(&f).collect()
-    }
+        forks.par_iter().zip(items.par_iter()).map(one).collect()
+    };
     #[cfg(target_arch = "wasm32")]
-    {
-        items.iter().map(f).collect()
-    }
+    let results: Vec<Result<R, DiagnoseError>> = forks.iter().zip(items).map(one).collect();
+    forward.join(forks);
+    results.into_iter().collect()
 }
 
-/// Screens every effect of `todo` with `screen`: all at once on native targets, one after the
-/// other in wasm, calling `progress(done, effect)` before each (natively once, for the first).
-/// Results are in `todo`'s order either way.
+/// Screens every effect of `todo` with `screen`, each on its own fork of `forward` (see
+/// [`par_map`]): all at once on native targets, one after the other in wasm, calling
+/// `progress(done, effect)` before each (natively once, for the first). Results are in
+/// `todo`'s order either way.
 fn screen_all<F>(
+    forward: &Forward<'_>,
     todo: &[Effect],
     screen: F,
     progress: &mut dyn FnMut(usize, Effect),
 ) -> Result<Vec<Calibration>, DiagnoseError>
 where
-    F: Fn(Effect) -> Result<Calibration, DiagnoseError> + Sync,
+    F: Fn(&Forward<'_>, Effect) -> Result<Calibration, DiagnoseError> + Sync,
 {
     #[cfg(not(target_arch = "wasm32"))]
     {
         if let Some(first) = todo.first() {
             progress(0, *first);
         }
-        par_map(todo, |e| screen(*e))
+        par_map(forward, todo, |fork, e| screen(fork, *e))
     }
     #[cfg(target_arch = "wasm32")]
     {
-        todo.iter()
+        let forks: Vec<Forward<'_>> = todo.iter().map(|_| forward.fork()).collect();
+        let results: Vec<Result<Calibration, DiagnoseError>> = forks
+            .iter()
+            .zip(todo)
             .enumerate()
-            .map(|(done, e)| {
+            .map(|(done, (fork, e))| {
                 progress(done, *e);
-                screen(*e)
+                screen(fork, *e)
             })
-            .collect()
+            .collect();
+        forward.join(forks);
+        results.into_iter().collect()
     }
 }
 
@@ -854,7 +866,7 @@ fn refit_all(
     finalists: &[Candidate],
     options: &DiagnoseOptions,
 ) -> Result<Vec<Calibration>, DiagnoseError> {
-    par_map(finalists, |best| {
+    par_map(forward, finalists, |forward, best| {
         let mut effects = current.effects.clone();
         effects.push(best.effect);
         let starts = starts_for(

@@ -72,7 +72,7 @@ pub enum MeshIoErrorKind {
     #[error("the file is empty")]
     EmptyFile,
     /// A text format with a line that does not fit the grammar.
-    #[error("line {line}: {message}")]
+    #[error("line {line}: {message}", message = crate::error::message_text(.message))]
     Syntax {
         /// 1-based line number.
         line: usize,
@@ -80,7 +80,7 @@ pub enum MeshIoErrorKind {
         message: String,
     },
     /// A token that should be a number and is not.
-    #[error("line {line}: {token:?} is not a number ({what})")]
+    #[error("line {line}: {token:?} is not a number ({what})", what = crate::error::message_text(.what))]
     BadNumber {
         /// 1-based line number.
         line: usize,
@@ -118,13 +118,13 @@ pub enum MeshIoErrorKind {
         corners: usize,
     },
     /// A VTK structure problem: a missing or inconsistent array or attribute.
-    #[error("VTK: {0}")]
+    #[error("VTK: {}", message_text(.0))]
     Vtk(String),
     /// A feature of the format this reader does not support.
-    #[error("unsupported: {0}")]
+    #[error("unsupported: {}", message_text(.0))]
     Unsupported(String),
     /// The XML of a `.vtp` file is malformed.
-    #[error("XML error at byte {position}: {message}")]
+    #[error("XML error at byte {position}: {message}", message = crate::error::message_text(.message))]
     Xml {
         /// Byte offset where the parser stopped.
         position: u64,
@@ -132,7 +132,7 @@ pub enum MeshIoErrorKind {
         message: String,
     },
     /// A size beyond what this importer accepts (protects against hostile headers).
-    #[error("{what} is {count}, more than the limit of {limit}; split the mesh or decimate it")]
+    #[error("{what} is {count}, more than the limit of {limit}; split the mesh or decimate it", what = crate::error::message_text(.what))]
     TooLarge {
         /// What was counted.
         what: &'static str,
@@ -148,7 +148,7 @@ pub enum MeshIoErrorKind {
         extent: f64,
     },
     /// The unit given (or declared in the file) makes the mesh implausibly large or small.
-    #[error("read as {unit} ({why}) the mesh is {extent_m} m across, outside the plausible {lo_m}-{hi_m} m for a foot or bone; {}", alternative.map_or_else(|| "neither metres nor millimetres gives a plausible size; check the file".to_owned(), |a| a.to_string()), unit = unit.name(), lo_m = crate::units::PLAUSIBLE_EXTENT_M.0, hi_m = crate::units::PLAUSIBLE_EXTENT_M.1)]
+    #[error("read as {unit} ({why}) the mesh is {extent_m} m across, outside the plausible {lo_m}-{hi_m} m for a foot or bone; {}", alternative.map_or_else(|| "neither metres nor millimetres gives a plausible size; check the file".to_owned(), |a| a.to_string()), unit = unit.name(), lo_m = crate::units::PLAUSIBLE_EXTENT_M.0, hi_m = crate::units::PLAUSIBLE_EXTENT_M.1, why = crate::error::message_text(.why))]
     UnitsImplausible {
         /// The unit used.
         unit: LengthUnit,
@@ -192,4 +192,14 @@ impl MeshIoErrorKind {
 /// Cuts a token for an error message so hostile input cannot make huge messages.
 pub(crate) fn cut(token: &str) -> String {
     token.chars().take(40).collect()
+}
+
+/// The most characters of a composed part of a message (a reader's detail, an XML error)
+/// before it is cut.
+pub const MESSAGE_PART_CHARS: usize = 600;
+
+/// A composed part of a message, which may carry text from the file: on one printable line and
+/// cut to [`MESSAGE_PART_CHARS`].
+pub(crate) fn message_text(text: &str) -> String {
+    stancelab_core::text::quote(text, MESSAGE_PART_CHARS)
 }

@@ -58,7 +58,7 @@ pub enum PoseError {
     #[error("the poses file has a header but no frames; add one line per frame")]
     NoFrames,
     /// Required columns missing from the header.
-    #[error("the header (line {line}) lacks column(s) {}; required: {} (optional: vx,vy,vz and wx,wy,wz), found: {}", missing.join(","), REQUIRED_COLUMNS.join(","), found.join(","))]
+    #[error("the header (line {line}) lacks column(s) {}; required: {} (optional: vx,vy,vz and wx,wy,wz), found: {}", missing.join(","), REQUIRED_COLUMNS.join(","), stancelab_core::text::quote(&found.join(","), 200))]
     MissingColumns {
         /// Header line.
         line: usize,

@@ -22,7 +22,7 @@ pub enum TrialError {
         file: String,
     },
     /// The file ends before the data it announced.
-    #[error("{file}: truncated at line {line}: {detail}; the file looks cut short, export or copy it again")]
+    #[error("{file}: truncated at line {line}: {detail}; the file looks cut short, export or copy it again", detail = crate::error::message_text(.detail))]
     Truncated {
         /// File name hint.
         file: String,
@@ -32,7 +32,7 @@ pub enum TrialError {
         detail: String,
     },
     /// A header key the format needs is absent.
-    #[error("{file}: header key `{key}` is missing; {hint}")]
+    #[error("{file}: header key `{key}` is missing; {hint}", key = crate::error::quoted(.key), hint = crate::error::message_text(.hint))]
     MissingHeaderKey {
         /// File name hint.
         file: String,
@@ -42,7 +42,7 @@ pub enum TrialError {
         hint: String,
     },
     /// A header value that cannot be used.
-    #[error("{file}, line {line}: header `{key}` has value `{value}`: {reason}")]
+    #[error("{file}, line {line}: header `{key}` has value `{value}`: {reason}", key = quoted(.key), value = quoted(.value), reason = crate::error::message_text(.reason))]
     BadHeaderValue {
         /// File name hint.
         file: String,
@@ -56,7 +56,7 @@ pub enum TrialError {
         reason: String,
     },
     /// A pressure or length unit this crate does not know.
-    #[error("{file}, line {line}: unknown {quantity} unit `{units}`; accepted: {accepted}")]
+    #[error("{file}, line {line}: unknown {quantity} unit `{units}`; accepted: {accepted}", units = crate::error::quoted(.units))]
     UnknownUnits {
         /// File name hint (or "options").
         file: String,
@@ -90,7 +90,7 @@ pub enum TrialError {
         expected: usize,
     },
     /// A cell that is not a number (nor a mask marker where the format has one).
-    #[error("{file}, line {line}, frame {frame}, cell {cell}: `{text}` is not a number{hint}")]
+    #[error("{file}, line {line}, frame {frame}, cell {cell}: `{text}` is not a number{hint}", text = crate::error::quoted(.text), hint = crate::error::message_text(.hint))]
     BadNumber {
         /// File name hint.
         file: String,
@@ -106,7 +106,7 @@ pub enum TrialError {
         hint: &'static str,
     },
     /// A cell whose number is beyond the largest pressure a recording stores (f32, about 3.4e38 Pa).
-    #[error("{file}, line {line}, frame {frame}, cell {cell}: `{text}` is beyond the largest pressure a recording stores (3.4e38 Pa); the number is corrupt, export the file again")]
+    #[error("{file}, line {line}, frame {frame}, cell {cell}: `{text}` is beyond the largest pressure a recording stores (3.4e38 Pa); the number is corrupt, export the file again", text = crate::error::quoted(.text))]
     PressureOutOfRange {
         /// File name hint.
         file: String,
@@ -136,7 +136,7 @@ pub enum TrialError {
         before: &'static str,
     },
     /// Frames that are not evenly spaced in time, or frame numbers that jump.
-    #[error("{file}, line {line}: {detail}; frames must be evenly spaced at the sampling rate with none missing")]
+    #[error("{file}, line {line}: {detail}; frames must be evenly spaced at the sampling rate with none missing", detail = crate::error::message_text(.detail))]
     BadTiming {
         /// File name hint.
         file: String,
@@ -146,7 +146,7 @@ pub enum TrialError {
         detail: String,
     },
     /// More data than the importer will allocate.
-    #[error("{file}: {frames} frames x {cells} cells exceeds the limit of {limit} values ({detail}); split the recording or raise ImportOptions::max_values")]
+    #[error("{file}: {frames} frames x {cells} cells exceeds the limit of {limit} values ({detail}); split the recording or raise ImportOptions::max_values", detail = crate::error::message_text(.detail))]
     TooLarge {
         /// File name hint.
         file: String,
@@ -160,7 +160,7 @@ pub enum TrialError {
         detail: String,
     },
     /// A value the caller must supply (the format does not carry it).
-    #[error("{file}: {what} is needed to import {format} files and the file does not carry it; set {option}")]
+    #[error("{file}: {what} is needed to import {format} files and the file does not carry it; set {option}", what = crate::error::message_text(.what))]
     MissingOption {
         /// File name hint.
         file: String,
@@ -172,7 +172,7 @@ pub enum TrialError {
         option: &'static str,
     },
     /// A structurally invalid file of a binary format (NumPy header, bundle header).
-    #[error("{file}: {detail}")]
+    #[error("{file}: {detail}", detail = crate::error::message_text(.detail))]
     Malformed {
         /// File name hint.
         file: String,
@@ -180,7 +180,7 @@ pub enum TrialError {
         detail: String,
     },
     /// A NumPy dtype that has no pressure meaning here.
-    #[error("{file}: NumPy dtype `{descr}` is not supported; save pressure as float32/float64 or (u)int8/16/32/64, e.g. `a.astype(np.float32)`")]
+    #[error("{file}: NumPy dtype `{descr}` is not supported; save pressure as float32/float64 or (u)int8/16/32/64, e.g. `a.astype(np.float32)`", descr = crate::error::quoted(.descr))]
     UnsupportedDtype {
         /// File name hint.
         file: String,
@@ -200,7 +200,7 @@ pub enum TrialError {
         supported_major: u32,
     },
     /// A model value that cannot be stored or used (a NaN body mass, frames of the wrong length, ...).
-    #[error("invalid {what}: {detail}")]
+    #[error("invalid {what}: {detail}", what = crate::error::message_text(.what), detail = crate::error::message_text(.detail))]
     Invalid {
         /// Which part of the trial.
         what: String,
@@ -245,4 +245,18 @@ impl TrialError {
             detail: detail.into(),
         }
     }
+}
+
+/// `text` from a file, escaped and cut to [`QUOTE_CHARS`] for a message.
+pub(crate) fn quoted(text: &str) -> String {
+    stancelab_core::text::quote(text, QUOTE_CHARS)
+}
+
+/// The most characters of a composed part of a message (a detail, a reason) before it is cut.
+pub const MESSAGE_PART_CHARS: usize = 600;
+
+/// A composed part of a message, which may carry text from a file: on one printable line and
+/// cut to [`MESSAGE_PART_CHARS`].
+pub(crate) fn message_text(text: &str) -> String {
+    stancelab_core::text::quote(text, MESSAGE_PART_CHARS)
 }

@@ -26,7 +26,7 @@ pub enum ReadError {
     #[error(transparent)]
     Kinetics(#[from] KineticsError),
     /// Read options that cannot be used (named as the [`ReadOptions`] fields).
-    #[error("{file}: {reason}")]
+    #[error("{file}: {reason}", reason = crate::error::message_text(.reason))]
     Options {
         /// The file the options were for.
         file: String,
@@ -37,7 +37,7 @@ pub enum ReadError {
     #[error("{0}: unknown format; supported: {SUPPORTED_FORMATS}")]
     UnknownFormat(String),
     /// A file added to a trial that holds none of what was to be added.
-    #[error("{file}: holds no {what}")]
+    #[error("{file}: holds no {what}", what = crate::error::message_text(.what))]
     NothingToAdd {
         /// The file.
         file: String,

@@ -22,7 +22,7 @@ pub enum TableError {
         file: String,
     },
     /// A loads header that lacks a required column.
-    #[error("{file}: header must name t, fz, cop_x and cop_y (found {found})")]
+    #[error("{file}: header must name t, fz, cop_x and cop_y (found {found})", found = crate::error::quoted(.found))]
     MissingColumns {
         /// The file.
         file: String,
@@ -30,7 +30,7 @@ pub enum TableError {
         found: String,
     },
     /// A field that is not a number.
-    #[error("{file} line {line}: {what} `{text}` is not a number")]
+    #[error("{file} line {line}: {what} `{text}` is not a number", what = crate::error::message_text(.what), text = crate::error::quoted(.text))]
     BadNumber {
         /// The file.
         file: String,

@@ -1,6 +1,6 @@
 //! Every reader of user bytes, on small valid files with bytes changed, inserted, deleted,
 //! spliced in from elsewhere or cut off, either accepts a value that passes its own validation
-//! or refuses with an error that has a message; it never panics. Proptest shrinks a failure to
+//! or refuses with an error whose message is one printable line of at most 1000 characters; it never panics. Proptest shrinks a failure to
 //! the fewest mutations (`PROPTEST_CASES=5000 cargo test --release --test mutated_inputs`
 //! searches harder). Without `PROPTEST_CASES`, 4096 cases.
 
@@ -272,6 +272,15 @@ proptest! {
         }
         if let Err(message) = read(seed.reader, &bytes) {
             prop_assert!(!message.trim().is_empty(), "{:?}: an empty error message", seed.reader);
+            // One printable line a person can read: untrusted text is quoted escaped and cut.
+            prop_assert!(
+                !message.chars().any(|c| c.is_control() && c != '\t'),
+                "{:?}: the message is not one printable line: {:?}", seed.reader, message
+            );
+            prop_assert!(
+                message.chars().count() <= 1000,
+                "{:?}: a message of {} characters: {:.200}", seed.reader, message.chars().count(), message
+            );
         }
     }
 }
@@ -280,4 +289,22 @@ proptest! {
 fn seeds_once() -> &'static [Seed] {
     static SEEDS: std::sync::OnceLock<Vec<Seed>> = std::sync::OnceLock::new();
     SEEDS.get_or_init(seeds)
+}
+
+/// A header value of 20,000 characters with control characters in it is quoted escaped and cut:
+/// the message stays one short printable line.
+#[test]
+fn a_huge_hostile_header_value_is_quoted_short() {
+    let value = format!("\u{1b}[31m{}\u{7}\r\n", "9".repeat(20_000));
+    let file = format!("grf\nversion=1\nnRows={value}\nnColumns=2\nendheader\ntime\tx\n0\t1\n");
+    let error = read_any(file.as_bytes(), "grf.mot", &ReadOptions::default()).expect_err("refused");
+    let message = error.to_string();
+    assert!(message.contains("must be a whole number"), "{message}");
+    assert!(message.contains("\\u{1b}[31m"), "{message}");
+    assert!(!message.chars().any(char::is_control), "{message:?}");
+    assert!(
+        message.chars().count() < 300,
+        "{} characters",
+        message.chars().count()
+    );
 }

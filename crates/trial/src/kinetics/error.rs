@@ -9,7 +9,7 @@ use thiserror::Error;
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum KineticsError {
     /// A text line that cannot be read.
-    #[error("{file}, line {line}: {detail}")]
+    #[error("{file}, line {line}: {detail}", detail = crate::error::message_text(.detail))]
     BadLine {
         /// File name hint.
         file: String,
@@ -19,7 +19,7 @@ pub enum KineticsError {
         detail: String,
     },
     /// A header key or section the format needs is absent.
-    #[error("{file}: {what} is missing; {hint}")]
+    #[error("{file}: {what} is missing; {hint}", what = crate::error::message_text(.what), hint = crate::error::message_text(.hint))]
     Missing {
         /// File name hint.
         file: String,
@@ -29,7 +29,7 @@ pub enum KineticsError {
         hint: String,
     },
     /// A length or force/moment unit this importer does not know.
-    #[error("{file}: {location} gives unknown {quantity} unit `{units}`; accepted: {accepted}")]
+    #[error("{file}: {location} gives unknown {quantity} unit `{units}`; accepted: {accepted}", location = crate::error::message_text(.location), units = crate::error::quoted(.units))]
     UnknownUnits {
         /// File name hint.
         file: String,
@@ -43,7 +43,7 @@ pub enum KineticsError {
         accepted: &'static str,
     },
     /// The file ends before the data its header announced.
-    #[error("{file}: truncated: {detail}; the file looks cut short, export or copy it again")]
+    #[error("{file}: truncated: {detail}; the file looks cut short, export or copy it again", detail = crate::error::message_text(.detail))]
     Truncated {
         /// File name hint.
         file: String,
@@ -51,7 +51,7 @@ pub enum KineticsError {
         detail: String,
     },
     /// A C3D header word or parameter whose value cannot be used.
-    #[error("{file}: C3D {location}: {detail}")]
+    #[error("{file}: C3D {location}: {detail}", location = crate::error::message_text(.location), detail = crate::error::message_text(.detail))]
     BadC3d {
         /// File name hint.
         file: String,
@@ -61,7 +61,7 @@ pub enum KineticsError {
         detail: String,
     },
     /// Malformed XML.
-    #[error("{file}: XML error at byte {position}: {detail}")]
+    #[error("{file}: XML error at byte {position}: {detail}", detail = crate::error::message_text(.detail))]
     BadXml {
         /// File name hint.
         file: String,
@@ -71,7 +71,7 @@ pub enum KineticsError {
         detail: String,
     },
     /// Samples that are not uniformly spaced in time.
-    #[error("{file}: sample {sample} (time {time_s} s): {detail}; samples must be uniformly spaced with none missing")]
+    #[error("{file}: sample {sample} (time {time_s} s): {detail}; samples must be uniformly spaced with none missing", detail = crate::error::message_text(.detail))]
     NotUniform {
         /// File name hint.
         file: String,
@@ -83,7 +83,7 @@ pub enum KineticsError {
         detail: String,
     },
     /// A header asks for more values than the importer allows (an allocation bound).
-    #[error("{file}: {what} claims {claimed} values, more than the limit of {limit}; the header is probably corrupt")]
+    #[error("{file}: {what} claims {claimed} values, more than the limit of {limit}; the header is probably corrupt", what = crate::error::message_text(.what))]
     TooLarge {
         /// File name hint.
         file: String,
@@ -95,7 +95,7 @@ pub enum KineticsError {
         limit: u64,
     },
     /// A valid file using a feature this importer does not implement.
-    #[error("{file}: {detail}")]
+    #[error("{file}: {detail}", detail = crate::error::message_text(.detail))]
     Unsupported {
         /// File name hint.
         file: String,

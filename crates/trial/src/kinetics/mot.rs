@@ -123,7 +123,10 @@ fn read_header<'a>(
             value.parse::<usize>().map_err(|_| KineticsError::BadLine {
                 file: file.to_owned(),
                 line: number,
-                detail: format!("`{key}={value}` must be a whole number"),
+                detail: format!(
+                    "`{}` must be a whole number",
+                    crate::error::quoted(&format!("{key}={value}"))
+                ),
             })
         };
         match key.trim() {
@@ -198,7 +201,7 @@ pub fn grf_force_plates(
     let column = |name: String| {
         table.column(&name).ok_or_else(|| KineticsError::Missing {
             file: file.to_owned(),
-            what: format!("column `{name}`"),
+            what: format!("column `{}`", crate::error::quoted(&name)),
             hint: "each plate needs force_v{x,y,z}, force_p{x,y,z} and torque_{x,y,z} columns"
                 .to_owned(),
         })
