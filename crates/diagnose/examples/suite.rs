@@ -356,7 +356,7 @@ fn speed(options: &DiagnoseOptions) -> String {
     println!("|---|---|---|");
     println!("| one pipeline simulation (load-driven + rasterise) | {one:.3} | 1 |");
     println!(
-        "| calibrate k ({} fit-loop simulations) | {calib:.3} | {:.1} |",
+        "| calibrate k ({} simulations: start scan and fit) | {calib:.3} | {:.1} |",
         c.simulations,
         calib / one
     );
