@@ -32,14 +32,16 @@ const byId = (/** @type {string} */ id) => element(id, HTMLElement);
 const canvas = (/** @type {string} */ id) => element(id, HTMLCanvasElement);
 
 /**
- * `model` without its personal relief (the same object when it has none).
+ * `model` without its personal relief and outline (one foot's shape; the same object when it
+ * has neither).
  * @param {object | undefined} model
  * @returns {object | undefined}
  */
-function withoutRelief(model) {
-  if (model === undefined || !('relief' in model)) return model;
+function withoutPersonalShape(model) {
+  if (model === undefined || !('relief' in model || 'outline' in model)) return model;
   const copy = /** @type {Record<string, unknown>} */ ({ ...model });
   delete copy.relief;
+  delete copy.outline;
   return copy;
 }
 
@@ -49,7 +51,8 @@ class Viewer {
     /** @type {StanceSession | null} */
     this.session = null;
     this.frame = 0;
-    this.lastApplyMs = { simulateAndCompare: 0, redraw: 0, total: 0 };
+    /** Where the last model change's time went, ms (the benchmark reads it). */
+    this.lastApplyMs = { simulateAndCompare: 0, redraw: 0, total: 0, workerMs: 0, adoptMs: 0 };
     this.maps = new MapsView(
       { measured: canvas('map-measured'), simulated: canvas('map-simulated'), difference: canvas('map-difference') },
       (cell) => this.showHover(cell),
@@ -69,7 +72,8 @@ class Viewer {
     this.charts = new Charts(byId('charts'), (frame) => this.timeline.seek(frame));
     this.modelPanel = new ModelPanel(element('model-form', HTMLFormElement), byId('model-status'), {
       defaultModel: (kind) => wasm.defaultModel(kind),
-      apply: async (model) => this.applyModel(model),
+      apply: async (model) => this.applyModelInBackground(model),
+      cancel: () => this.session?.cancelSimulation(),
     });
     this.loader = new Loader(
       {
@@ -123,11 +127,12 @@ class Viewer {
       },
       onModel: (model) => {
         this.modelPanel.show(model);
-        this.modelPanel.settled = new Promise((resolve) => resolve(this.applyModel(model))).then(
+        this.modelPanel.settled = this.applyModelInBackground(model).then(
           (ms) => {
             this.modelPanel.status.textContent = `Model from another view, simulated and compared in ${Number(ms).toFixed(0)} ms.`;
           },
           (error) => {
+            if (error instanceof Error && error.name === 'Superseded') return;
             if (this.session !== null) this.modelPanel.show(this.session.model);
             this.modelPanel.status.textContent = `Not applied, the previous model stays: ${error instanceof Error ? error.message : String(error)}`;
           },
@@ -144,10 +149,13 @@ class Viewer {
    */
   async open(bytes, fileName, options) {
     const previous = this.session;
-    // The model carries over; a personal relief only to the same file (another stance or
-    // drive of the same foot), since it is one foot's shape.
-    const model = previous?.fileName === fileName ? previous.options.model : withoutRelief(previous?.options.model);
+    // Another stance or drive of the open file keeps its model (the options carry it). A new
+    // trial starts from the default model unless "keep this model" is ticked, and then without
+    // the personal relief and outline, which are one foot's shape.
+    const keep = element('keep-model', HTMLInputElement).checked;
+    const model = keep ? withoutPersonalShape(previous?.options.model) : undefined;
     const next = StanceSession.open(bytes, fileName, { model, ...options });
+    this.modelPanel.cancel(); // a change waiting for the old trial is not for this one
     this.session?.free();
     this.session = next;
     byId('trial-file').textContent = fileName;
@@ -186,7 +194,28 @@ class Viewer {
   }
 
   /**
-   * Re-simulates the open trial with `model`, redraws, and returns the time taken (ms).
+   * Re-simulates the open trial with `model` in a worker, then compares and redraws here;
+   * resolves to the time from the request to the redraw (ms). Rejects with `Superseded` when a
+   * newer model or another trial came first, or with the module's error; the shown model and
+   * results stay then.
+   * @param {object} model
+   */
+  async applyModelInBackground(model) {
+    const session = this.session;
+    if (session === null) throw new Error('no trial is open');
+    const start = performance.now();
+    const { workerMs, adoptMs } = await session.setModelInBackground(model);
+    const adopted = performance.now();
+    this.showResults();
+    this.redraw();
+    const end = performance.now();
+    this.lastApplyMs = { simulateAndCompare: adopted - start, redraw: end - adopted, total: end - start, workerMs, adoptMs };
+    return end - start;
+  }
+
+  /**
+   * Re-simulates the open trial with `model` on this thread, redraws, and returns the time
+   * taken (ms): the benchmark's measure of the whole path.
    * @param {object} model
    */
   applyModel(model) {
@@ -198,8 +227,7 @@ class Viewer {
     this.showResults();
     this.redraw();
     const end = performance.now();
-    /** Where the last model change's time went, ms (the benchmark reads it). */
-    this.lastApplyMs = { simulateAndCompare: simulated - start, redraw: end - simulated, total: end - start };
+    this.lastApplyMs = { simulateAndCompare: simulated - start, redraw: end - simulated, total: end - start, workerMs: 0, adoptMs: 0 };
     return end - start;
   }
 

@@ -1,6 +1,8 @@
 // The model panel: contact law and its parameters, friction, regional stiffness, as a form
 // built from the module's ModelConfig object (so keys added later appear without code here).
-// Any change re-simulates after a short pause (debounced), in the page's own session. A
+// A change re-simulates on Enter, on leaving the field or after a short pause in typing, in a
+// worker (the hooks' `apply`), so the page never blocks; a newer value, or one that is not a
+// number, cancels the simulation in progress, and the panel shows when it is busy. A
 // personal plantar relief (`relief`) and personal outline (`outline`), both from the Diagnose
 // panel, are kept whole through every change: they are shapes, not parameters to type, so each
 // shows as one on/off switch.
@@ -83,7 +85,9 @@ function setPath(target, path, value) {
 /**
  * @typedef {object} ModelPanelHooks
  * @property {(kind: string) => any} defaultModel the module's full default config for a law
- * @property {(model: any) => Promise<number>} apply re-simulates; resolves to the time taken, ms
+ * @property {(model: any) => Promise<number>} apply re-simulates; resolves to the time taken,
+ *   ms; rejects with an error named `Superseded` when a newer change made it stale
+ * @property {() => void} [cancel] drops the simulation in progress
  */
 
 export class ModelPanel {
@@ -241,29 +245,56 @@ export class ModelPanel {
       input.addEventListener('input', () => {
         const number = Number(input.value);
         if (input.value.trim() === '' || !Number.isFinite(number)) {
+          this.cancel();
           this.status.textContent = `${path}: type a number`;
           return;
         }
         setPath(this.model, path, number);
         this.schedule(DEBOUNCE_MS);
       });
+      // Enter or leaving the field: no need to wait for the pause.
+      input.addEventListener('change', () => {
+        if (this.timer !== undefined && Number.isFinite(Number(input.value)) && input.value.trim() !== '') this.schedule(0);
+      });
       wrap.append(label, input);
     }
     return wrap;
+  }
+
+  /** Drops a waiting or running re-simulation; the model shown last stays applied. */
+  cancel() {
+    clearTimeout(this.timer);
+    this.timer = undefined;
+    this.hooks.cancel?.();
+    this.setBusy(false);
+    this.settled = Promise.resolve();
+  }
+
+  /** @param {boolean} busy */
+  setBusy(busy) {
+    this.form.setAttribute('aria-busy', String(busy));
+    this.status.classList.toggle('busy', busy);
   }
 
   /** Re-simulates after `delayMs` unless another change comes first. @param {number} delayMs */
   schedule(delayMs) {
     clearTimeout(this.timer);
     this.status.textContent = 'Waiting for more changes…';
+    this.setBusy(true);
     this.settled = new Promise((resolve) => {
       this.timer = setTimeout(async () => {
+        this.timer = undefined;
         this.status.textContent = 'Simulating…';
         try {
           const ms = await this.hooks.apply(structuredClone(this.model));
           this.status.textContent = `Simulated and compared in ${ms.toFixed(0)} ms.`;
+          this.setBusy(false);
         } catch (error) {
-          this.status.textContent = `Not applied, the previous model stays: ${error instanceof Error ? error.message : String(error)}`;
+          // A stale simulation says nothing: the newer change has its own status.
+          if (!(error instanceof Error && error.name === 'Superseded')) {
+            this.status.textContent = `Not applied, the previous model stays: ${error instanceof Error ? error.message : String(error)}`;
+            this.setBusy(false);
+          }
         }
         resolve(undefined);
       }, delayMs);

@@ -3,6 +3,7 @@
 // cells, chart series). Maps are read per frame as views over wasm memory and never kept.
 
 import { Session, Trial } from '../pkg/stancelab_wasm.js';
+import { BackgroundSimulator } from './simulator.js';
 
 /** What the instants stand for (seed 000). */
 export const INSTANT_TITLES = /** @type {Record<string, string>} */ ({
@@ -103,6 +104,8 @@ export class StanceSession {
     this.foot = readFootAxes(session);
     /** @type {any} seed 000 statistics (the module's StanceComparison) */
     this.statistics = null;
+    /** @type {BackgroundSimulator | null} the worker that simulates model changes, once one is made */
+    this.simulator = null;
     /** @type {any} the full ModelConfig in use */
     this.model = null;
     this.modelName = '';
@@ -207,6 +210,34 @@ export class StanceSession {
     this.refresh();
   }
 
+  /**
+   * Re-simulates with another model in a worker (web/simulator.js) and then takes its maps:
+   * the page's thread only compares and redraws. Resolves to the worker's simulation time
+   * and the time taken here to compare and re-read the results (ms); rejects with `Superseded` when a newer model or `cancelSimulation()` comes first, or
+   * with the module's error, and then the previous model and results stay.
+   * @param {object} model ModelConfig
+   * @returns {Promise<{ workerMs: number, adoptMs: number }>}
+   */
+  async setModelInBackground(model) {
+    this.simulator ??= new BackgroundSimulator({
+      bytes: this.bytes,
+      fileName: this.fileName,
+      importOptions: this.options.importOptions,
+      options: { stance: this.stanceIndex, ...(this.options.drive === undefined ? {} : { drive: this.options.drive }) },
+    });
+    const { framesPa, ms } = await this.simulator.simulate(model);
+    const start = performance.now();
+    this.session.adoptSimulation(model, framesPa);
+    this.options = { ...this.options, model };
+    this.refresh();
+    return { workerMs: ms, adoptMs: performance.now() - start };
+  }
+
+  /** Drops a background simulation in progress (the previous model stays). */
+  cancelSimulation() {
+    this.simulator?.cancel();
+  }
+
   /** The whole results document (the CLI's `compare --json`) when the module gives it. */
   resultsJson() {
     const s = /** @type {any} */ (this.session);
@@ -232,6 +263,8 @@ export class StanceSession {
   }
 
   free() {
+    this.simulator?.dispose();
+    this.simulator = null;
     this.session.free();
   }
 }

@@ -66,10 +66,12 @@ test('a model with a personal relief stays the page model through the model pane
   assert.deepEqual((await pageModel()).relief, relief, 'switched on again');
   assert.equal(await statistics(), shaped, 'the same model, the same numbers');
 
-  // Reopening the same file (another drive) keeps it; another file opens without it.
+  // Reopening the same file (another drive) keeps it; another file, with "keep this model"
+  // ticked, opens with the rest of the model but without it.
   await page.selectOption('#drive', 'pressure');
   await page.waitForFunction(() => /** @type {any} */ (window).stancelab.viewer.session.drive === 'pressure');
   assert.deepEqual((await pageModel()).relief, relief, 'the same foot keeps its relief');
+  await page.check('#keep-model');
   await page.evaluate(() => /** @type {any} */ (window).stancelab.viewer.loader.openUrl('../examples/tekscan/FrasP01R.asf'));
   await page.waitForFunction(() => /** @type {any} */ (window).stancelab.viewer.session.fileName.endsWith('.asf'));
   model = await pageModel();

@@ -138,9 +138,18 @@ impl PreparedTrial {
     /// # Errors
     /// [`PipelineError`] when the simulated maps are not on the measured grid or a metric fails.
     pub fn compare(&self, simulation: &Simulation) -> Result<StanceComparison, PipelineError> {
+        self.compare_maps(&simulation.simulated)
+    }
+
+    /// [`PreparedTrial::compare`] of simulated maps alone (on the measured grid, at the
+    /// measured frames): all the comparison reads of a simulation.
+    ///
+    /// # Errors
+    /// [`PipelineError`] at step `comparing` when the maps do not match the measured ones.
+    pub fn compare_maps(&self, simulated: &MapSeries) -> Result<StanceComparison, PipelineError> {
         Comparison {
             measured: self.measured(),
-            simulated: &simulation.simulated,
+            simulated,
             masks: self.masks(),
             frame: self.frame(),
             dims: self.dims(),

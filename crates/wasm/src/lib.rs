@@ -26,7 +26,7 @@ pub mod trial;
 
 pub use mesh::{mesh_area, mesh_area_m2, tri_mesh_from_flat, FlatMeshError};
 pub use session::{SessionCore, SessionError};
-pub use session_js::Session;
+pub use session_js::{Session, Simulator};
 pub use stance::{contact_stance, DefaultStance, StanceError};
 pub use trial::{Trial, TrialLoadError, TrialOptions};
 

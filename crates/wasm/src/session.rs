@@ -5,7 +5,7 @@
 //! JavaScript face.
 
 use serde::Serialize;
-use stancelab_compare::{Area, Instant, MidstanceMethod, PeakMethod, StanceComparison};
+use stancelab_compare::{Area, Instant, MapSeries, MidstanceMethod, PeakMethod, StanceComparison};
 use stancelab_core::geometry::sole::FineRegion;
 use stancelab_pipeline::{
     prepare, ComparisonDocument, ModelConfig, PipelineError, PrepareOptions, PreparedTrial,
@@ -21,6 +21,12 @@ pub enum SessionError {
     /// Preparing, simulating or comparing.
     #[error(transparent)]
     Pipeline(#[from] PipelineError),
+    /// Simulated maps handed to [`SessionCore::adopt`] that cannot be this session's.
+    #[error("simulated maps not taken: {reason}")]
+    Simulated {
+        /// What is wrong with them.
+        reason: String,
+    },
     /// A frame past the end.
     #[error("frame {frame} does not exist: the trial has {frames} frames (0 to {last})", last = frames.saturating_sub(1))]
     Frame {
@@ -154,6 +160,61 @@ impl SessionCore {
         let comparison = self.prepared.compare(&simulation)?;
         self.maps.set_simulated(&simulation.simulated);
         self.simulated_series = FrameSeries::of(&simulation.simulated, self.prepared.grid());
+        self.comparison = comparison;
+        self.model = model;
+        Ok(())
+    }
+
+    /// The simulated maps of `model` on the measured grid (Pa, frames x rows x cols over the
+    /// session's frames), leaving the session as it is: what a second session of the same trial
+    /// and options, in a worker, computes for this one to [`SessionCore::adopt`].
+    ///
+    /// # Errors
+    /// [`SessionError::Pipeline`] for a model that cannot be built or simulated.
+    pub fn simulate(&self, model: &ModelConfig) -> Result<Vec<f64>, SessionError> {
+        Ok(self.prepared.simulate(model)?.simulated.frames_pa)
+    }
+
+    /// Takes `frames_pa` as the simulated maps of `model` (what [`SessionCore::simulate`] of a
+    /// session of the same trial and options gave) and re-compares: [`SessionCore::set_model`]
+    /// without the simulation. On an error nothing changes.
+    ///
+    /// # Errors
+    /// [`SessionError::Simulated`] for maps of another size, or with a negative or non-finite
+    /// pressure; [`SessionError::Pipeline`] when they cannot be compared.
+    pub fn adopt(&mut self, model: ModelConfig, frames_pa: Vec<f64>) -> Result<(), SessionError> {
+        let measured = self.prepared.measured();
+        let expected = measured.frames_pa.len();
+        if frames_pa.len() != expected {
+            return Err(SessionError::Simulated {
+                reason: format!(
+                    "{} values, but this session's maps have {expected} (frames x rows x cols); simulate with a session of the same trial, stance and drive",
+                    frames_pa.len()
+                ),
+            });
+        }
+        if let Some(i) = frames_pa.iter().position(|p| !p.is_finite() || *p < 0.0) {
+            return Err(SessionError::Simulated {
+                reason: format!(
+                    "value {i} is {}; pressures are finite and not negative",
+                    frames_pa[i]
+                ),
+            });
+        }
+        let simulated = MapSeries {
+            rows: measured.rows,
+            cols: measured.cols,
+            row_pitch_m: measured.row_pitch_m,
+            col_pitch_m: measured.col_pitch_m,
+            cell_area_m2: measured.cell_area_m2,
+            rate_hz: measured.rate_hz,
+            start_time_s: measured.start_time_s,
+            sensor_mask: measured.sensor_mask.clone(),
+            frames_pa,
+        };
+        let comparison = self.prepared.compare_maps(&simulated)?;
+        self.maps.set_simulated(&simulated);
+        self.simulated_series = FrameSeries::of(&simulated, self.prepared.grid());
         self.comparison = comparison;
         self.model = model;
         Ok(())

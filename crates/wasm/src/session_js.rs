@@ -112,6 +112,34 @@ impl Session {
         Ok(self.core.set_model(model)?)
     }
 
+    /// Takes `framesPa` (what `simulator.simulate(config)` returned, for a `Simulator` of the
+    /// same trial, stance and drive, typically in a worker) as this session's simulation of
+    /// `config`, and re-compares: `setModel` without simulating, so the page's thread never
+    /// waits for a simulation. On an error the session keeps its model and results.
+    ///
+    /// # Errors
+    /// Throws an `Error` for an unknown key, maps of another size or with a negative or
+    /// non-finite pressure.
+    #[wasm_bindgen(js_name = adoptSimulation)]
+    pub fn adopt_simulation(
+        &mut self,
+        config: JsValue,
+        frames_pa: &js_sys::Float64Array,
+    ) -> Result<(), JsError> {
+        let expected = self.core.prepared().measured().frames_pa.len();
+        if frames_pa.length() as usize != expected {
+            return Err(SessionError::Simulated {
+                reason: format!(
+                    "{} values, but this session's maps have {expected} (frames x rows x cols); simulate with a session of the same trial, stance and drive",
+                    frames_pa.length()
+                ),
+            }
+            .into());
+        }
+        let model: ModelConfig = from_js(Some(config), "model")?;
+        Ok(self.core.adopt(model, frames_pa.to_vec())?)
+    }
+
     /// The current model with every default filled.
     ///
     /// # Errors
@@ -446,4 +474,60 @@ pub fn default_model(kind: Option<String>) -> Result<JsValue, JsError> {
     to_js(&crate::model::default_model(
         kind.as_deref().unwrap_or("linear"),
     )?)
+}
+
+/// What `new Simulator(trial, options)` may be told: the `Session` options that decide what is
+/// simulated.
+#[derive(Clone, Debug, Default, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct SimulatorOptions {
+    /// Which footprint (0-based); default: the first complete one.
+    stance: Option<usize>,
+    /// Where the loads come from (`"force_plate"` or `"pressure"`); default as `Session`'s.
+    drive: Option<stancelab_pipeline::Drive>,
+}
+
+/// A trial prepared for simulation alone: what a worker holds to simulate models for a
+/// page's `Session` (same trial, stance and drive), which adopts the maps with
+/// `adoptSimulation`. Preparing does not simulate. Free it with `.free()`.
+#[derive(Debug)]
+#[wasm_bindgen]
+pub struct Simulator {
+    prepared: stancelab_pipeline::PreparedTrial,
+}
+
+#[wasm_bindgen]
+impl Simulator {
+    /// Prepares `trial` (it is not borrowed) with `options` (`{ stance, drive }`, as
+    /// `Session`'s).
+    ///
+    /// # Errors
+    /// Throws an `Error` naming the step that failed (as `new Session`).
+    #[wasm_bindgen(constructor)]
+    pub fn new(trial: &Trial, options: Option<JsValue>) -> Result<Simulator, JsError> {
+        let options: SimulatorOptions = from_js(options, "simulator options")?;
+        let prepared = stancelab_pipeline::prepare(
+            trial.data(),
+            &PrepareOptions {
+                stance: options.stance,
+                drive: options.drive,
+                max_prepared_values: Some(SESSION_MAX_VALUES),
+            },
+        )
+        .map_err(SessionError::from)?;
+        Ok(Self { prepared })
+    }
+
+    /// The simulated maps of `config` (a `ModelConfig` object), Pa, frames x rows x cols over
+    /// the prepared frames, as a new `Float64Array`.
+    ///
+    /// # Errors
+    /// Throws an `Error` for an unknown key, a bad parameter or a failed simulation.
+    pub fn simulate(&self, config: JsValue) -> Result<js_sys::Float64Array, JsError> {
+        let model: ModelConfig = from_js(Some(config), "model")?;
+        let simulation = self.prepared.simulate(&model).map_err(SessionError::from)?;
+        Ok(js_sys::Float64Array::from(
+            simulation.simulated.frames_pa.as_slice(),
+        ))
+    }
 }

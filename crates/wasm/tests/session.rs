@@ -299,3 +299,61 @@ both_targets_test!(
         assert!(s.area_series("toes", "measured", "force_n").is_err());
     }
 );
+
+both_targets_test!(
+    fn adopting_another_sessions_simulation_is_setting_the_model() {
+        let model = linear(1.2e7, 0.5);
+        // The page's session and a worker's: the worker simulates, the page adopts.
+        let worker = session(ModelConfig::default());
+        let frames = worker.simulate(&model).unwrap();
+        let mut adopted = session(ModelConfig::default());
+        adopted.adopt(model.clone(), frames).unwrap();
+        let mut set = session(ModelConfig::default());
+        set.set_model(model.clone()).unwrap();
+        assert_eq!(adopted.model(), set.model());
+        assert_eq!(
+            format!("{:?}", adopted.comparison()),
+            format!("{:?}", set.comparison())
+        );
+        for f in 0..set.maps().frame_count() {
+            assert_eq!(
+                adopted.frame(Which::Simulated, f).unwrap(),
+                set.frame(Which::Simulated, f).unwrap()
+            );
+        }
+        assert_eq!(
+            adopted.series("force_n", "simulated").unwrap(),
+            set.series("force_n", "simulated").unwrap()
+        );
+        // The worker's own session kept its model.
+        assert_eq!(worker.model(), &ModelConfig::default());
+    }
+);
+
+both_targets_test!(
+    fn simulated_maps_that_cannot_be_the_sessions_are_refused_and_nothing_changes() {
+        let mut s = session(ModelConfig::default());
+        let before = format!("{:?}", s.comparison());
+        let good = s.simulate(&linear(1.2e7, 0.5)).unwrap();
+        let mut short = good.clone();
+        short.pop();
+        let mut negative = good.clone();
+        negative[7] = -1.0;
+        let mut nan = good;
+        nan[3] = f64::NAN;
+        for (frames, expect) in [
+            (short, "values, but"),
+            (negative, "value 7 is -1"),
+            (nan, "value 3 is NaN"),
+        ] {
+            let error = s.adopt(linear(1.2e7, 0.5), frames).unwrap_err().to_string();
+            assert!(error.contains(expect), "{error}");
+            assert!(matches!(
+                s.adopt(linear(1.2e7, 0.5), vec![]),
+                Err(SessionError::Simulated { .. })
+            ));
+        }
+        assert_eq!(s.model(), &ModelConfig::default());
+        assert_eq!(format!("{:?}", s.comparison()), before);
+    }
+);
