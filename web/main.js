@@ -247,8 +247,12 @@ class Viewer {
       this.maps.maxKpa,
       this.maps.differenceLimitKpa,
     );
-    showStatistics(element('stats-table', HTMLTableElement), byId('stats-summary'), session.statistics, (frame) =>
-      this.timeline.seek(frame - session.first),
+    showStatistics(
+      element('stats-table', HTMLTableElement),
+      byId('stats-summary'),
+      session.statistics,
+      (frame) => this.timeline.seek(frame - session.first),
+      { first: session.first, drive: session.drive },
     );
     this.charts.setSeries(session.series);
     this.charts.setFrame(this.frame);

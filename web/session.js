@@ -5,13 +5,36 @@
 import { Session, Trial } from '../pkg/stancelab_wasm.js';
 import { BackgroundSimulator } from './simulator.js';
 
-/** What the instants stand for (seed 000). */
+/** What the instants stand for (seed 000), before saying how they were found. */
 export const INSTANT_TITLES = /** @type {Record<string, string>} */ ({
-  IC: 'initial contact',
-  LR: 'loading response (first force peak)',
+  IC: 'initial contact (1 % of stance)',
+  LR: 'loading response',
   MS: 'midstance',
-  PO: 'push-off (second force peak)',
+  PO: 'push-off',
 });
+
+/**
+ * Each instant's title with how the module found it (`instantMethods()`): seed 000's regional
+ * force peaks or the total force's, the markers' lowest point, the force valley or the LR-PO
+ * midpoint.
+ * @param {{ peak_method?: string, midstance_method?: string } | null} methods
+ * @returns {Record<string, string>}
+ */
+export function instantTitles(methods) {
+  const regional = methods?.peak_method === 'regional_forces';
+  const total = methods?.peak_method === 'total_force_peaks';
+  const midstance = /** @type {Record<string, string>} */ ({
+    marker_height: 'the foot markers at their lowest',
+    force_valley: 'the valley of the total force between LR and PO',
+    lr_po_midpoint: 'halfway between LR and PO (no markers, no force valley)',
+  })[methods?.midstance_method ?? ''];
+  return {
+    IC: INSTANT_TITLES.IC,
+    LR: regional ? 'loading response (peak of the hindfoot force)' : total ? 'loading response (total force peak, first half)' : INSTANT_TITLES.LR,
+    MS: midstance === undefined ? INSTANT_TITLES.MS : `midstance (${midstance})`,
+    PO: regional ? 'push-off (peak of the forefoot force)' : total ? 'push-off (total force peak, second half)' : INSTANT_TITLES.PO,
+  };
+}
 
 /**
  * @typedef {object} FootAxes foot frame in the grid frame (m): origin and unit vectors
@@ -88,10 +111,11 @@ export class StanceSession {
     /** Frames in the compared stance. */
     this.frameCount = Math.max(1, stance.end - stance.first);
     this.timesS = session.frameTimesS().slice(this.first, this.first + this.frameCount);
+    const titles = instantTitles(typeof session.instantMethods === 'function' ? session.instantMethods() : null);
     /** @type {{ name: string, title: string, frame: number }[]} */
     this.instants = session.instants().map((/** @type {{ name: string, frame: number }} */ i) => ({
       name: i.name,
-      title: INSTANT_TITLES[i.name] ?? i.name,
+      title: titles[i.name] ?? i.name,
       frame: i.frame - this.first,
     }));
     /** @type {Record<string, { labels: Uint8Array, names: string[] }>} */

@@ -52,30 +52,47 @@ export function formatNumber(value, decimals) {
   return typeof value === 'number' && Number.isFinite(value) ? value.toFixed(decimals) : '–';
 }
 
+/** Summary entries a pressure-driven trial matches by construction (its loads are the maps'). */
+const MATCHED_BY_CONSTRUCTION = new Set(['vertical_force_rmse_n', 'vertical_force_rmse_pct', 'cop.mean_mm', 'cop.max_mm']);
+
+/**
+ * @typedef {object} StatisticsContext
+ * @property {number} first the stance's first recording frame (the table numbers frames as the timeline does)
+ * @property {string} drive `force_plate` or `pressure`
+ */
+
 /**
  * @param {HTMLTableElement} table
  * @param {HTMLElement} summary a <dl>
  * @param {any} statistics the module's `statistics()` (seed 000 StanceComparison)
  * @param {(frame: number) => void} onSeek jump to an instant's frame (recording frame)
+ * @param {StatisticsContext} [context]
  */
-export function showStatistics(table, summary, statistics, onSeek) {
+export function showStatistics(table, summary, statistics, onSeek, context = { first: 0, drive: 'force_plate' }) {
   summary.replaceChildren();
   for (const [path, label, decimals] of SUMMARY_ITEMS) {
     const value = path.reduce((node, key) => node?.[key], statistics);
+    const key = path.join('.');
     const dt = document.createElement('dt');
     dt.textContent = label;
     const dd = document.createElement('dd');
-    dd.dataset.key = path.join('.');
+    dd.dataset.key = key;
     dd.dataset.value = String(value);
     dd.textContent = formatNumber(value, decimals);
     summary.append(dt, dd);
+    if (context.drive === 'pressure' && MATCHED_BY_CONSTRUCTION.has(key)) {
+      const note = document.createElement('dd');
+      note.className = 'by-construction';
+      note.textContent = 'near zero by construction: the loads are these maps’ own total and centre';
+      summary.append(note);
+    }
   }
 
   table.replaceChildren();
   const caption = table.createCaption();
   caption.textContent = `Seed 000 metrics, contact threshold ${formatNumber(statistics?.contact_threshold_kpa, 0)} kPa`;
   const head = table.createTHead().insertRow();
-  for (const text of ['instant', 'region', 'frame', ...INSTANT_COLUMNS.map((c) => c[1])]) {
+  for (const text of ['instant', 'region', 'stance frame', ...INSTANT_COLUMNS.map((c) => c[1])]) {
     const th = document.createElement('th');
     th.scope = 'col';
     th.textContent = text;
@@ -91,12 +108,14 @@ export function showStatistics(table, summary, statistics, onSeek) {
     const jump = document.createElement('button');
     jump.type = 'button';
     jump.textContent = entry.instant;
-    jump.title = `jump to ${entry.instant} (frame ${entry.frame})`;
+    jump.title = `jump to ${entry.instant} (stance frame ${entry.frame - context.first})`;
     jump.addEventListener('click', () => onSeek(entry.frame));
     th.append(jump);
     row.append(th);
     row.insertCell().textContent = row.dataset.area ?? '';
-    row.insertCell().textContent = String(entry.frame);
+    const frameCell = row.insertCell();
+    frameCell.dataset.recordingFrame = String(entry.frame);
+    frameCell.textContent = String(entry.frame - context.first);
     for (const [key, , decimals] of INSTANT_COLUMNS) {
       const cell = row.insertCell();
       cell.dataset.key = key;

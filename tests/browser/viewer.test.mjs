@@ -34,6 +34,12 @@ test('the viewer opens the synthetic example, scrubs to each instant and shows t
     instants.instants.map((/** @type {{ name: string }} */ i) => i.name),
     ['IC', 'LR', 'MS', 'PO'],
   );
+  // The buttons say how each instant was found: the synthetic trial has its plate and the
+  // regions' forces (seed 000), and its markers.
+  const titles = await page.$$eval('#instants button', (buttons) => buttons.map((b) => /** @type {HTMLElement} */ (b).title));
+  assert.match(titles[1], /^loading response \(peak of the hindfoot force\): frame \d+$/);
+  assert.match(titles[2], /^midstance \(the foot markers at their lowest\): frame \d+$/);
+  assert.match(titles[3], /^push-off \(peak of the forefoot force\): frame \d+$/);
   for (const instant of instants.instants) {
     await page.click(`#instants button[data-instant="${instant.name}"]`);
     const shown = await page.evaluate(() => ({

@@ -23,12 +23,16 @@ test('the loads can come from the plate or the maps', async () => {
   });
   assert.match((await page.textContent('#trial-drive')) ?? '', /pressure/);
   assertStatisticsMatch(await shownAndModuleStatistics(page));
+  // Force and CoP errors of a pressure-driven trial say they are matched by construction.
+  const notes = () => page.locator('#stats-summary dd.by-construction').count();
+  assert.equal(await notes(), 4);
 
   await page.selectOption('#drive', 'force_plate');
   await page.waitForFunction(() => /** @type {any} */ (window).stancelab.viewer.session.drive === 'force_plate', undefined, {
     timeout: 30_000,
   });
   assertStatisticsMatch(await shownAndModuleStatistics(page));
+  assert.equal(await notes(), 0);
 
   // The Tekscan insole has no plate: force-plate drive is refused, the trial stays.
   await page.selectOption('#example', { index: 1 });

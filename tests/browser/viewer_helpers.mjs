@@ -58,6 +58,7 @@ export function shownAndModuleStatistics(page) {
     const rows = [...document.querySelectorAll('#stats-table tbody tr')].map((row) => ({
       instant: /** @type {HTMLElement} */ (row).dataset.instant,
       area: /** @type {HTMLElement} */ (row).dataset.area,
+      stanceFrame: /** @type {HTMLTableRowElement} */ (row).cells[2]?.textContent,
       cells: [.../** @type {NodeListOf<HTMLElement>} */ (row.querySelectorAll('td[data-key]'))].map((td) => ({
         key: td.dataset.key ?? '',
         text: td.textContent,
@@ -66,7 +67,7 @@ export function shownAndModuleStatistics(page) {
     const summary = [.../** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll('#stats-summary dd'))].map(
       (dd) => ({ key: dd.dataset.key ?? '', text: dd.textContent }),
     );
-    return { rows, summary, module: viewer.session.session.statistics() };
+    return { rows, summary, module: viewer.session.session.statistics(), first: viewer.session.first };
   });
 }
 
@@ -75,13 +76,14 @@ export function shownAndModuleStatistics(page) {
  * @param {Awaited<ReturnType<typeof shownAndModuleStatistics>>} stats
  */
 export function assertStatisticsMatch(stats) {
-  const { rows, summary, module } = stats;
+  const { rows, summary, module, first } = stats;
   assert.equal(rows.length, module.instants.length, 'one table row per instant and area');
   assert.ok(rows.length >= 4, 'at least the four instants');
   const decimals = (/** @type {string} */ text) => (text.includes('.') ? text.split('.')[1].length : 0);
   rows.forEach((row, i) => {
     const entry = module.instants[i];
     assert.equal(row.instant, entry.instant);
+    assert.equal(row.stanceFrame, String(entry.frame - first), 'frames numbered as the timeline numbers them');
     for (const { key, text } of row.cells) {
       const value = entry[key];
       if (typeof value === 'number' && Number.isFinite(value)) {
