@@ -3,9 +3,10 @@
 // every candidate's score, the residual maps before and after (simulated minus measured, kPa,
 // RdBu: red = simulation above measurement) and the seed 000 error table before and after,
 // and the sole it ran on: generic or personalised, with the held-out error on each and the
-// fitted plantar relief as a plan-view map (web/relief_map.js). The final model is handed to
-// the page (`onModel`), which makes it the current model; a failed or cancelled diagnosis
-// leaves the page's trial and model as they are.
+// fitted plantar relief as a plan-view map (web/relief_map.js). The final model is proposed:
+// "Apply the final model" hands it to the page (`onModel`), which makes it the current model;
+// until then, and after a failed or cancelled diagnosis, the page's trial and model stay as
+// they are.
 
 import { interpolateRdBu } from 'd3-scale-chromatic';
 
@@ -168,6 +169,27 @@ function soleSection(d, outline, personalOutline) {
 }
 
 /**
+ * A ModelConfig in a few words for people: the law's stiffness and dissipation, the effects
+ * set, and the personal shape it carries.
+ * @param {any} model
+ * @returns {string}
+ */
+export function modelSummary(model) {
+  const parts = [];
+  const k = model?.law?.stiffness_pa_per_m;
+  if (typeof k === 'number') parts.push(`k ${(k / 1e6).toPrecision(3)} MPa/m`);
+  const c = model?.law?.dissipation_s_per_m;
+  if (typeof c === 'number' && c !== 0) parts.push(`dissipation ${c.toPrecision(3)} s/m`);
+  const effects = Object.entries(model?.effects ?? {})
+    .filter(([, v]) => v !== null && v !== undefined && v !== false)
+    .map(([name]) => name.replaceAll('_', ' '));
+  if (effects.length > 0) parts.push(`effects: ${effects.join(', ')}`);
+  if (model?.outline) parts.push('the personal outline');
+  if (model?.relief) parts.push('the personal relief');
+  return parts.length > 0 ? parts.join(', ') : 'the default model';
+}
+
+/**
  * Mounts the panel into `container`.
  * @param {HTMLElement} container
  * @param {DiagnosePanelOptions} options
@@ -224,7 +246,7 @@ export function mountDiagnosePanel(container, { getTrialBytes, onModel }) {
         stop();
         bar.value = 1;
         show(JSON.parse(msg.json), msg);
-        onModel(JSON.parse(msg.finalModel));
+        propose(JSON.parse(msg.finalModel));
       }
     };
     w.onerror = (event) => {
@@ -233,6 +255,23 @@ export function mountDiagnosePanel(container, { getTrialBytes, onModel }) {
     };
     w.postMessage({ bytes: input.bytes, fileName: input.fileName, model: input.model, stance: input.stance }, [input.bytes.buffer]);
   });
+
+  /**
+   * The final model, offered: the page's model changes only when the user applies it.
+   * @param {any} finalModel a ModelConfig
+   */
+  function propose(finalModel) {
+    const box = el('div', { class: 'diagnose-apply', 'data-role': 'apply' });
+    const apply = /** @type {HTMLButtonElement} */ (el('button', { type: 'button' }, 'Apply the final model'));
+    const what = el('p', {}, `Final model: ${modelSummary(finalModel)}. The page keeps its current model until you apply this one.`);
+    apply.addEventListener('click', () => {
+      apply.disabled = true;
+      apply.textContent = 'Applied to the page';
+      onModel(finalModel);
+    });
+    box.append(what, apply);
+    results.prepend(box);
+  }
 
   /**
    * @param {any} d the diagnosis JSON

@@ -74,7 +74,7 @@ class Viewer {
       defaultModel: (kind) => wasm.defaultModel(kind),
       apply: async (model) => this.applyModelInBackground(model),
       cancel: () => this.session?.cancelSimulation(),
-    });
+    }, { undo: element('model-undo', HTMLButtonElement), reset: element('model-default', HTMLButtonElement) });
     this.loader = new Loader(
       {
         file: element('file', HTMLInputElement),
@@ -129,6 +129,7 @@ class Viewer {
         this.modelPanel.show(model);
         this.modelPanel.settled = this.applyModelInBackground(model).then(
           (ms) => {
+            this.modelPanel.recordApplied(model);
             this.modelPanel.status.textContent = `Model from another view, simulated and compared in ${Number(ms).toFixed(0)} ms.`;
           },
           (error) => {
@@ -187,6 +188,7 @@ class Viewer {
     this.maps.setGrid({ rows: next.rows, cols: next.cols, anteriorCells: next.anteriorCells() }, cellPx);
     this.showRegions();
     this.modelPanel.show(next.model);
+    this.modelPanel.recordApplied(next.model, previous?.fileName !== fileName);
     this.showResults();
     this.timeline.setStance(next.timesS, next.instants);
     const ms = next.instants.find((i) => i.name === 'MS');

@@ -90,16 +90,36 @@ function setPath(target, path, value) {
  * @property {() => void} [cancel] drops the simulation in progress
  */
 
+/** Models Undo can go back through. */
+export const UNDO_DEPTH = 20;
+
+/**
+ * @typedef {object} ModelPanelButtons
+ * @property {HTMLButtonElement} undo back to the model applied before the current one
+ * @property {HTMLButtonElement} reset the default model (no effects, no personal shape)
+ */
+
 export class ModelPanel {
   /**
    * @param {HTMLFormElement} form
    * @param {HTMLElement} status
    * @param {ModelPanelHooks} hooks
+   * @param {ModelPanelButtons} [buttons]
    */
-  constructor(form, status, hooks) {
+  constructor(form, status, hooks, buttons) {
     this.form = form;
     this.status = status;
     this.hooks = hooks;
+    this.buttons = buttons;
+    /** @type {any[]} models applied before the current one, oldest first */
+    this.history = [];
+    /** @type {any} the model the page simulates now (null before a trial is open) */
+    this.applied = null;
+    buttons?.undo.addEventListener('click', () => this.undo());
+    buttons?.reset.addEventListener('click', () => {
+      this.show(this.hooks.defaultModel('linear'), null, null);
+      this.schedule(0);
+    });
     /** @type {any} */
     this.model = {};
     /** @type {any} the relief the switch puts back (the last model shown that had one) */
@@ -261,6 +281,33 @@ export class ModelPanel {
     return wrap;
   }
 
+  /**
+   * The page now simulates `model` (a change applied, a trial opened, a diagnosis applied):
+   * the one before it goes on the Undo list, unless `fresh` (a new trial: the list restarts).
+   * @param {any} model
+   * @param {boolean} [fresh]
+   */
+  recordApplied(model, fresh = false) {
+    if (fresh) this.history = [];
+    else if (this.applied !== null && JSON.stringify(this.applied) !== JSON.stringify(model)) {
+      this.history.push(this.applied);
+      if (this.history.length > UNDO_DEPTH) this.history.shift();
+    }
+    this.applied = structuredClone(model);
+    if (this.buttons) this.buttons.undo.disabled = this.history.length === 0;
+  }
+
+  /** Goes back to the model applied before the current one (its relief and outline too). */
+  undo() {
+    const previous = this.history.pop();
+    if (previous === undefined) return;
+    // Applying it must not put the current model back on the list.
+    this.applied = null;
+    this.show(previous);
+    this.schedule(0);
+    if (this.buttons) this.buttons.undo.disabled = this.history.length === 0;
+  }
+
   /** Drops a waiting or running re-simulation; the model shown last stays applied. */
   cancel() {
     clearTimeout(this.timer);
@@ -286,7 +333,9 @@ export class ModelPanel {
         this.timer = undefined;
         this.status.textContent = 'Simulating…';
         try {
-          const ms = await this.hooks.apply(structuredClone(this.model));
+          const model = structuredClone(this.model);
+          const ms = await this.hooks.apply(model);
+          this.recordApplied(model);
           this.status.textContent = `Simulated and compared in ${ms.toFixed(0)} ms.`;
           this.setBusy(false);
         } catch (error) {

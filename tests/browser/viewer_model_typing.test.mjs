@@ -84,3 +84,34 @@ test('a new trial starts from the default model, or keeps the current one when a
   assert.deepEqual(problems, []);
   await page.close();
 });
+
+test('Undo goes back through the models applied, Default model resets', async () => {
+  const { page, problems } = await openViewer();
+  const stiffness = '#model-law-stiffness_pa_per_m';
+  const k = Number(await page.inputValue(stiffness));
+  const settle = () => page.evaluate(() => /** @type {any} */ (window).stancelab.viewer.modelPanel.settled);
+  const pageK = () => page.evaluate(() => /** @type {any} */ (window).stancelab.viewer.session.session.model().law.stiffness_pa_per_m);
+  assert.equal(await page.isDisabled('#model-undo'), true, 'nothing to undo on a fresh trial');
+  await page.fill(stiffness, String(3 * k));
+  await settle();
+  await page.fill(stiffness, String(2 * k));
+  await settle();
+  assert.equal(await pageK(), 2 * k);
+  await page.click('#model-undo');
+  await settle();
+  assert.equal(await pageK(), 3 * k);
+  assert.equal(Number(await page.inputValue(stiffness)), 3 * k, 'the panel shows the model undone to');
+  await page.click('#model-default');
+  await settle();
+  assert.equal(await pageK(), k);
+  await page.click('#model-undo');
+  await settle();
+  assert.equal(await pageK(), 3 * k, 'the reset can be undone');
+  await page.click('#model-undo');
+  await settle();
+  assert.equal(await pageK(), k);
+  assert.equal(await page.isDisabled('#model-undo'), true, 'back at the trial’s first model');
+  assertStatisticsMatch(await shownAndModuleStatistics(page));
+  assert.deepEqual(problems, []);
+  await page.close();
+});

@@ -43,7 +43,7 @@ test('the Ankle tab shows the talar pressure of the default stance', async () =>
   await page.close();
 });
 
-test('the Diagnose panel runs in a worker, cancels, and sets the page model', async () => {
+test('the Diagnose panel runs in a worker, cancels, and proposes its final model for the page', async () => {
   const { page, problems } = await openViewer();
   await page.click('#tab-diagnose');
   const run = page.locator('#panel-diagnose button', { hasText: 'Diagnose' });
@@ -74,6 +74,12 @@ test('the Diagnose panel runs in a worker, cancels, and sets the page model', as
   // The synthetic example was made with 1 s/m of dissipation and k = 1e7 Pa/m; the page starts
   // from the undamped default model, so damping must be named.
   assert.match(text, /^Named: .*damping/);
+  // Proposed, not applied: the page keeps its model until the user applies the final one.
+  const apply = page.locator('#panel-diagnose [data-role="apply"] button');
+  assert.match((await page.locator('#panel-diagnose [data-role="apply"] p').textContent()) ?? '', /^Final model: k [\d.]+ MPa\/m, dissipation [\d.]+ s\/m/);
+  assert.equal(await page.evaluate(() => JSON.stringify(/** @type {any} */ (window).stancelab.viewer.session.session.model())), before);
+  await apply.click();
+  assert.equal(await apply.textContent(), 'Applied to the page');
   await page.waitForFunction(
     (old) => JSON.stringify(/** @type {any} */ (window).stancelab.viewer.session.session.model()) !== old,
     before,
@@ -234,6 +240,8 @@ test('a kept personal outline is named, drawn over the dashed generic one, and r
   await page.locator('#panel-diagnose button', { hasText: 'Diagnose' }).click();
   const sole = page.locator('#panel-diagnose [data-role="sole"]');
   await sole.waitFor({ timeout: 30_000 });
+  assert.match((await page.locator('#panel-diagnose [data-role="apply"] p').textContent()) ?? '', /^Final model: the personal outline\./);
+  await page.locator('#panel-diagnose [data-role="apply"] button').click();
   const text = (await sole.textContent()) ?? '';
   assert.match(text, /^Sole: personal outline \(no relief fitted\)\. Held-out RMSE on the generic sole 6\.50 kPa\. Personal outline \(the plan fitted to the footprint\) kept: held-out RMSE 4\.20 kPa\. outline kept generic at 25-58 %/);
   const canvas = page.locator('#panel-diagnose canvas.relief-map');
