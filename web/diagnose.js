@@ -18,6 +18,7 @@ import { drawRelief, drawReliefRamp, hasRelief, reliefSummary } from './relief_m
  * @property {string} fileName
  * @property {object} [model] the current ModelConfig
  * @property {number} [stance] the footprint the page compares (0-based)
+ * @property {string} [side] the side the page set (`left`, `right`), if any
  */
 
 /**
@@ -253,7 +254,7 @@ export function mountDiagnosePanel(container, { getTrialBytes, onModel }) {
       stop();
       status.textContent = `Error: ${event.message}`;
     };
-    w.postMessage({ bytes: input.bytes, fileName: input.fileName, model: input.model, stance: input.stance }, [input.bytes.buffer]);
+    w.postMessage({ bytes: input.bytes, fileName: input.fileName, model: input.model, stance: input.stance, side: input.side }, [input.bytes.buffer]);
   });
 
   /**

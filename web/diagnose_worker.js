@@ -12,10 +12,11 @@ import init, { Trial, diagnoseTrial } from '../pkg/stancelab_wasm.js';
  * @property {string} fileName names the format and the file in messages
  * @property {object | undefined} model the start ModelConfig (undefined: the default)
  * @property {number | undefined} stance the footprint to diagnose (undefined: the first complete one)
+ * @property {string | undefined} side `left` or `right` (undefined: as the trial says, else as its footprint reads)
  */
 
 self.onmessage = async (/** @type {MessageEvent<DiagnoseRequest>} */ event) => {
-  const { bytes, fileName, model, stance } = event.data;
+  const { bytes, fileName, model, stance, side } = event.data;
   try {
     await init();
     const trial = Trial.fromBytes(bytes, fileName, undefined);
@@ -26,6 +27,7 @@ self.onmessage = async (/** @type {MessageEvent<DiagnoseRequest>} */ event) => {
         self.postMessage({ type: 'progress', progress });
       },
       stance,
+      side,
     );
     const cells = result.rows * result.cols;
     const frames = result.frameCount;

@@ -108,6 +108,16 @@ class Viewer {
         this.loader.showError(session.fileName, error);
       });
     });
+    element('side', HTMLSelectElement).addEventListener('change', (event) => {
+      const session = this.session;
+      if (session === null) return;
+      const value = /** @type {HTMLSelectElement} */ (event.target).value;
+      const side = value === 'left' || value === 'right' ? value : undefined;
+      void this.open(session.bytes, session.fileName, { ...session.options, side }).catch((error) => {
+        element('side', HTMLSelectElement).value = session.options.side ?? '';
+        this.loader.showError(session.fileName, error);
+      });
+    });
     element('stance', HTMLSelectElement).addEventListener('change', (event) => {
       const session = this.session;
       if (session === null) return;
@@ -123,7 +133,7 @@ class Viewer {
       getTrialBytes: async () => {
         const session = this.session;
         // A copy: a view may transfer it to a worker, which would detach the page's own bytes.
-        return session === null ? null : { bytes: session.bytes.slice(), fileName: session.fileName, model: session.model, stance: session.stanceIndex };
+        return session === null ? null : { bytes: session.bytes.slice(), fileName: session.fileName, model: session.model, stance: session.stanceIndex, side: session.options.side };
       },
       onModel: (model) => {
         this.modelPanel.show(model);
@@ -176,6 +186,7 @@ class Viewer {
     );
     stance.value = String(next.stanceIndex);
     element('drive', HTMLSelectElement).value = next.options.drive ?? '';
+    element('side', HTMLSelectElement).value = next.options.side ?? '';
     byId('notes').replaceChildren(
       ...next.notes.map((note) => {
         const li = document.createElement('li');

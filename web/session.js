@@ -48,6 +48,7 @@ export function instantTitles(methods) {
  * @property {Record<string, unknown>} [importOptions] `.npy`: pitch_mm, rate_hz, units
  * @property {number} [stance] which stance to compare
  * @property {'force_plate' | 'pressure'} [drive] where the loads come from (default: automatic)
+ * @property {'left' | 'right'} [side] which foot, overriding the trial and its footprint (default: theirs)
  * @property {object} [model] a ModelConfig
  */
 
@@ -74,6 +75,7 @@ export class StanceSession {
       const sessionOptions = {};
       if (options.stance !== undefined) sessionOptions.stance = options.stance;
       if (options.drive !== undefined) sessionOptions.drive = options.drive;
+      if (options.side !== undefined) sessionOptions.side = options.side;
       if (options.model !== undefined) sessionOptions.model = options.model;
       const session = new Session(trial, sessionOptions);
       return new StanceSession(session, fileName, info, bytes, options);
@@ -247,7 +249,11 @@ export class StanceSession {
       bytes: this.bytes,
       fileName: this.fileName,
       importOptions: this.options.importOptions,
-      options: { stance: this.stanceIndex, ...(this.options.drive === undefined ? {} : { drive: this.options.drive }) },
+      options: {
+        stance: this.stanceIndex,
+        ...(this.options.drive === undefined ? {} : { drive: this.options.drive }),
+        ...(this.options.side === undefined ? {} : { side: this.options.side }),
+      },
     });
     const { framesPa, ms } = await this.simulator.simulate(model);
     const start = performance.now();

@@ -51,3 +51,25 @@ test('the loads can come from the plate or the maps', async () => {
   assert.deepEqual(problems, []);
   await page.close();
 });
+
+test('the side can be set when the trial does not say it, and the notes say what the footprint read', async () => {
+  const { page, problems } = await openViewer();
+  await page.selectOption('#example', { index: 1 });
+  await page.click('#open-example');
+  await page.waitForFunction(() => document.getElementById('trial-file')?.textContent === 'FrasP01R.asf', undefined, {
+    timeout: 30_000,
+  });
+  // The insole does not name the foot; its footprint reads right.
+  assert.equal(await page.textContent('#trial-side'), 'right');
+  assert.match((await page.textContent('#notes')) ?? '', /the trial does not say which foot/);
+  await page.selectOption('#side', 'left');
+  await page.waitForFunction(() => document.getElementById('trial-side')?.textContent === 'left', undefined, { timeout: 30_000 });
+  assert.match((await page.textContent('#notes')) ?? '', /the left foot, as set; the footprint's cues: .*\(they disagree\)/);
+  assert.equal(await page.evaluate(() => /** @type {any} */ (window).stancelab.viewer.session.side), 'left');
+  // Back to automatic: read from the footprint again.
+  await page.selectOption('#side', '');
+  await page.waitForFunction(() => document.getElementById('trial-side')?.textContent === 'right', undefined, { timeout: 30_000 });
+  assert.equal(await page.inputValue('#side'), '');
+  assert.deepEqual(problems, []);
+  await page.close();
+});

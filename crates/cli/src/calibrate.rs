@@ -24,6 +24,10 @@ pub struct FitArgs {
     /// foot on the plate); default: the first complete one.
     #[arg(long)]
     pub stance: Option<usize>,
+    /// Which foot, overriding what the trial declares and what its footprint reads; default:
+    /// the trial's, else the footprint's.
+    #[arg(long, value_enum)]
+    pub side: Option<crate::compare::SideArg>,
     /// Start model as JSON (a `ModelConfig`, e.g. a diagnosis's `final_model`); default: the
     /// linear law with k = 2e7 Pa/m, c = 0.
     #[arg(long)]
@@ -37,6 +41,7 @@ impl FitArgs {
             &self.trial,
             &PrepareOptions {
                 stance: self.stance,
+                side: self.side.map(crate::compare::SideArg::side),
                 ..PrepareOptions::default()
             },
         )?;

@@ -53,6 +53,10 @@ pub struct CompareArgs {
     /// stance of each foot on the plate); default: the first complete one.
     #[arg(long)]
     pub stance: Option<usize>,
+    /// Which foot, overriding what the trial declares and what its footprint reads (a note
+    /// says whether the footprint's cues agree); default: the trial's, else the footprint's.
+    #[arg(long, value_enum)]
+    pub side: Option<SideArg>,
     /// Where the loads come from; default: the force plate when it covers the stance over the
     /// grid, else the pressure maps.
     #[arg(long, value_enum)]
@@ -77,6 +81,25 @@ impl DriveArg {
         match self {
             Self::ForcePlate => Drive::ForcePlate,
             Self::Pressure => Drive::Pressure,
+        }
+    }
+}
+
+/// `--side`: which foot, when the trial does not say or says it wrong.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SideArg {
+    /// The left foot.
+    Left,
+    /// The right foot.
+    Right,
+}
+
+impl SideArg {
+    /// The geometry's side.
+    pub fn side(self) -> stancelab_core::geometry::Side {
+        match self {
+            Self::Left => stancelab_core::geometry::Side::Left,
+            Self::Right => stancelab_core::geometry::Side::Right,
         }
     }
 }
@@ -138,6 +161,7 @@ pub fn run(args: &CompareArgs) -> Result<serde_json::Value> {
     let options = PrepareOptions {
         stance: args.stance,
         drive: args.drive.map(DriveArg::drive),
+        side: args.side.map(SideArg::side),
         ..PrepareOptions::default()
     };
     let (trial, prepared) = load_and_prepare(&args.trial, &options)?;

@@ -33,6 +33,10 @@ pub struct ExportArgs {
     /// Which detected stance to simulate (0-based); default: the first complete one.
     #[arg(long)]
     pub stance: Option<usize>,
+    /// Which foot, overriding what the trial declares and what its footprint reads; default:
+    /// the trial's, else the footprint's.
+    #[arg(long, value_enum)]
+    pub side: Option<crate::compare::SideArg>,
     /// Keep at most this many simulation frames, evenly spread over the stance (2 to
     /// 100000: the first and last frames are always kept).
     #[arg(long, default_value_t = DEFAULT_MAX_FRAMES as u32, value_parser = clap::value_parser!(u32).range(2..=100_000))]
@@ -89,6 +93,7 @@ pub fn run(args: &ExportArgs) -> Result<serde_json::Value> {
         &args.trial,
         &stancelab_pipeline::PrepareOptions {
             stance: args.stance,
+            side: args.side.map(crate::compare::SideArg::side),
             ..Default::default()
         },
     )?;

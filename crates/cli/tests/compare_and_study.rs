@@ -223,3 +223,42 @@ fn a_pressure_only_trial_is_driven_by_its_own_total_load() {
         "{notes:?}"
     );
 }
+
+/// `--side` names the foot; the notes say what the footprint's cues read, and a mirrored sole
+/// puts the right foot's peaks on the wrong side.
+#[test]
+fn the_side_given_is_simulated_and_the_notes_say_whether_the_footprint_agrees() {
+    let (trial, _, _) = synthetic_trial();
+    let path = trial.to_str().unwrap();
+    let right = json(&["compare", path, "--side", "right", "--json"]);
+    let left = json(&["compare", path, "--side", "left", "--json"]);
+    let note = |v: &Value, side: &str| {
+        v["notes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter_map(Value::as_str)
+            .find(|n| n.starts_with(&format!("the {side} foot, as set")))
+            .map(str::to_owned)
+    };
+    assert!(note(&right, "right").unwrap().ends_with("(they agree)"));
+    assert!(note(&left, "left").unwrap().ends_with("(they disagree)"));
+    // The whole foot's peak lands on the other side of the foot: its medio-lateral error
+    // (% of foot width, summed over the instants) grows many times.
+    let ml = |v: &Value| -> f64 {
+        v["comparison"]["instants"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|m| m["area"] == "foot")
+            .filter_map(|m| m["ml_error_pct"].as_f64())
+            .map(f64::abs)
+            .sum()
+    };
+    assert!(
+        ml(&left) > 5.0 * ml(&right),
+        "{} vs {}",
+        ml(&left),
+        ml(&right)
+    );
+}

@@ -28,6 +28,9 @@ pub struct PrepareOptions {
     /// Where the loads come from; `None`: the first force plate when it covers the stance over
     /// the grid, else the maps.
     pub drive: Option<Drive>,
+    /// Which foot it is, overriding what the trial declares and what the footprint's cues read
+    /// (a note says what they read); `None`: the trial's, else the cues'.
+    pub side: Option<Side>,
     /// The most values (prepared frames x cells) to prepare; a footprint whose frames hold
     /// more is refused before its maps are allocated ([`PipelineError::TooLarge`]). `None`: no
     /// limit. Set by hosts with a memory bound (the wasm module); not read from JSON.
@@ -296,7 +299,10 @@ pub fn prepare(trial: &Trial, options: &PrepareOptions) -> Result<PreparedTrial,
         measured: &measured,
     };
     let mut notes = Vec::new();
-    let (side, side_evidence) = steps::side(trial, &recording, &stance, several_feet, &mut notes);
+    let (side, side_evidence) = match options.side {
+        Some(side) => (side, steps::side_set(side, &recording, &stance, &mut notes)),
+        None => steps::side(trial, &recording, &stance, several_feet, &mut notes),
+    };
     let markers = steps::markers_over_grid(trial, side, &recording, mid_t, &mut notes);
     let registered = steps::registration(trial, &recording, &stance, side, markers, mid_t)?;
     let (masks, sole, elements) = steps::masks_and_sole(&measured, side, &registered)?;

@@ -141,16 +141,48 @@ pub(crate) fn side(
     match side_evidence(recording.measured, stance) {
         Ok(evidence) => {
             notes.push(format!(
-                "the trial does not say which foot: {} (set the subject's side to override)",
+                "the trial does not say which foot: {} (give the side to override it: `--side`, or Side in the page)",
                 evidence.summary()
             ));
             (evidence.side, Some(evidence))
         }
         Err(e) => {
             notes.push(format!(
-                "the trial does not say which foot and its footprint cannot be read ({e}): right foot (set the subject's side to override)"
+                "the trial does not say which foot and its footprint cannot be read ({e}): right foot (give the side to override it: `--side`, or Side in the page)"
             ));
             (Side::Right, None)
+        }
+    }
+}
+
+/// Step 2 with the side given ([`crate::PrepareOptions::side`]): the footprint's cues are still
+/// read, and a note says whether they agree (or that they could not be read); their evidence
+/// is returned when they could.
+pub(crate) fn side_set(
+    side: Side,
+    recording: &Recording<'_>,
+    stance: &StanceInterval,
+    notes: &mut Vec<String>,
+) -> Option<SideEvidence> {
+    let name = if side == Side::Left { "left" } else { "right" };
+    match side_evidence(recording.measured, stance) {
+        Ok(evidence) => {
+            let agree = if evidence.side == side {
+                "they agree"
+            } else {
+                "they disagree"
+            };
+            notes.push(format!(
+                "the {name} foot, as set; the footprint's cues: {} ({agree})",
+                evidence.summary()
+            ));
+            Some(evidence)
+        }
+        Err(e) => {
+            notes.push(format!(
+                "the {name} foot, as set; the footprint's cues cannot be read ({e})"
+            ));
+            None
         }
     }
 }

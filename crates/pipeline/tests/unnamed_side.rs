@@ -108,3 +108,25 @@ fn a_disagreeing_cue_is_named_in_the_notes() {
         "{note}"
     );
 }
+
+/// A side given in the options wins over the footprint's cues; the note says what the cues read
+/// and whether they agree, and the sole is that foot's.
+#[test]
+fn a_side_given_overrides_the_cues_and_the_note_says_whether_they_agree() {
+    for (given, agree) in [(Side::Left, "they disagree"), (Side::Right, "they agree")] {
+        let options = PrepareOptions {
+            side: Some(given),
+            ..PrepareOptions::default()
+        };
+        let p = prepare(&insole("FrasP01R.asf"), &options).expect("prepare");
+        assert_eq!(p.side(), given);
+        assert_eq!(p.sole().params.side, given);
+        let note = p
+            .notes()
+            .iter()
+            .find(|n| n.contains("as set; the footprint's cues"))
+            .expect("a note on the side");
+        assert!(note.ends_with(&format!("({agree})")), "{note}");
+        assert!(side_note(&p).is_none(), "{:?}", p.notes());
+    }
+}

@@ -3,6 +3,7 @@
 //! after as one `Float32Array` per frame (kPa, simulated minus measured, row-major), and the
 //! sole's plan outline the personal relief is drawn over.
 
+use stancelab_core::geometry::Side;
 use stancelab_diagnose::{diagnose_with_progress, DiagnoseOptions, Diagnosis, Progress};
 use stancelab_pipeline::{prepare, ModelConfig, PrepareOptions, PreparedTrial, Simulation};
 use wasm_bindgen::prelude::{wasm_bindgen, JsError, JsValue};
@@ -53,10 +54,12 @@ pub fn run(
     trial: &stancelab_trial::Trial,
     model: &ModelConfig,
     stance: Option<usize>,
+    side: Option<Side>,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<DiagnoseResult, String> {
     let options = PrepareOptions {
         stance,
+        side,
         max_prepared_values: Some(crate::session::SESSION_MAX_VALUES),
         ..PrepareOptions::default()
     };
@@ -102,25 +105,39 @@ pub fn run(
 
 /// Diagnoses a loaded trial. `model` is a `ModelConfig` object (or undefined); `progress` an
 /// optional function called with `{step, stage, fraction_of_step}`; `stance` the footprint
-/// (0-based, as `trial.info().footprints` lists them; undefined: the first complete one).
+/// (0-based, as `trial.info().footprints` lists them; undefined: the first complete one);
+/// `side` `"left"` or `"right"` to override the foot the trial declares or its footprint reads
+/// (undefined: theirs).
 ///
 /// # Errors
-/// Throws an `Error` with the message of the step that failed.
+/// Throws an `Error` with the message of the step that failed, or for another side.
 #[wasm_bindgen(js_name = diagnoseTrial)]
 pub fn diagnose_trial(
     trial: &Trial,
     model: Option<JsValue>,
     progress: Option<js_sys::Function>,
     stance: Option<usize>,
+    side: Option<String>,
 ) -> Result<DiagnoseResult, JsError> {
     let model: ModelConfig = from_js(model, "model")?;
+    let side = match side.as_deref() {
+        None => None,
+        Some("left") => Some(Side::Left),
+        Some("right") => Some(Side::Right),
+        Some(other) => {
+            return Err(JsError::new(&format!(
+                "side `{}` is neither `left` nor `right`",
+                stancelab_core::text::quote(other, 40)
+            )))
+        }
+    };
     let mut report = |p: &Progress| {
         if let (Some(f), Ok(v)) = (progress.as_ref(), serde_wasm_bindgen::to_value(p)) {
             // A throwing progress callback must not abort the diagnosis.
             if f.call1(&JsValue::NULL, &v).is_err() {}
         }
     };
-    run(&trial.trial, &model, stance, &mut report).map_err(|e| JsError::new(&e))
+    run(&trial.trial, &model, stance, side, &mut report).map_err(|e| JsError::new(&e))
 }
 
 #[wasm_bindgen]

@@ -28,6 +28,9 @@ struct SessionOptions {
     /// Where the loads come from (`"force_plate"` or `"pressure"`); default: the force plate
     /// when it covers the stance over the grid, else the maps.
     drive: Option<stancelab_pipeline::Drive>,
+    /// Which foot (`"left"` or `"right"`), overriding the trial and the footprint's cues;
+    /// default: the trial's, else the cues'.
+    side: Option<stancelab_core::geometry::Side>,
     /// The model; default: [`ModelConfig::default`].
     model: ModelConfig,
 }
@@ -94,6 +97,7 @@ impl Session {
             &PrepareOptions {
                 stance: options.stance,
                 drive: options.drive,
+                side: options.side,
                 max_prepared_values: Some(SESSION_MAX_VALUES),
             },
             options.model,
@@ -485,6 +489,8 @@ struct SimulatorOptions {
     stance: Option<usize>,
     /// Where the loads come from (`"force_plate"` or `"pressure"`); default as `Session`'s.
     drive: Option<stancelab_pipeline::Drive>,
+    /// Which foot (`"left"` or `"right"`); default as `Session`'s.
+    side: Option<stancelab_core::geometry::Side>,
 }
 
 /// A trial prepared for simulation alone: what a worker holds to simulate models for a
@@ -498,7 +504,7 @@ pub struct Simulator {
 
 #[wasm_bindgen]
 impl Simulator {
-    /// Prepares `trial` (it is not borrowed) with `options` (`{ stance, drive }`, as
+    /// Prepares `trial` (it is not borrowed) with `options` (`{ stance, drive, side }`, as
     /// `Session`'s).
     ///
     /// # Errors
@@ -511,6 +517,7 @@ impl Simulator {
             &PrepareOptions {
                 stance: options.stance,
                 drive: options.drive,
+                side: options.side,
                 max_prepared_values: Some(SESSION_MAX_VALUES),
             },
         )
