@@ -45,6 +45,25 @@ function withoutPersonalShape(model) {
   return copy;
 }
 
+/**
+ * Where medial and lateral are on the maps: from the foot frame's medial direction through
+ * the maps' transform, else from the side (seen from above with the toes up, a right foot's
+ * medial side is on the left).
+ * @param {string} side
+ * @param {DOMMatrix} matrix grid cells to canvas pixels
+ * @param {[number, number] | null} medialCells
+ */
+export function orientationText(side, matrix, medialCells) {
+  let medialLeft = side !== 'left';
+  if (medialCells !== null) {
+    const o = matrix.transformPoint({ x: 0, y: 0 });
+    const m = matrix.transformPoint({ x: medialCells[0], y: medialCells[1] });
+    if (Math.abs(m.x - o.x) > 1e-9) medialLeft = m.x < o.x;
+  }
+  const [medial, lateral] = medialLeft ? ['left', 'right'] : ['right', 'left'];
+  return `Seen from above, toes up, heel down; ${side} foot: medial on the ${medial}, lateral on the ${lateral}.`;
+}
+
 /** The page's state and views; `window.stancelab` in the page, for tests and the benchmark. */
 class Viewer {
   constructor() {
@@ -97,6 +116,7 @@ class Viewer {
         this.redraw();
       });
     }
+    this.wireScale();
     element('drive', HTMLSelectElement).addEventListener('change', (event) => {
       const session = this.session;
       if (session === null) return;
@@ -197,6 +217,7 @@ class Viewer {
     this.frame = 0; // the previous trial's frame may not exist in this one
     const cellPx = Math.max(2, MAP_LONG_SIDE_PX / Math.max(next.rows, next.cols));
     this.maps.setGrid({ rows: next.rows, cols: next.cols, anteriorCells: next.anteriorCells() }, cellPx);
+    byId('orientation').textContent = orientationText(next.side, this.maps.matrix, next.medialCells());
     this.showRegions();
     this.modelPanel.show(next.model);
     this.modelPanel.recordApplied(next.model, previous?.fileName !== fileName);
@@ -244,12 +265,64 @@ class Viewer {
     return end - start;
   }
 
-  /** Scale, legend, statistics and charts of the current results. */
-  showResults() {
+  /**
+   * The map scale controls: each scale follows the results until it is typed or locked; the
+   * display threshold hides low cells; the clinical threshold outlines cells above it.
+   */
+  wireScale() {
+    const top = element('scale-max', HTMLInputElement);
+    const topLock = element('scale-lock', HTMLInputElement);
+    const diff = element('difference-max', HTMLInputElement);
+    const diffLock = element('difference-lock', HTMLInputElement);
+    const positive = (/** @type {HTMLInputElement} */ input) => {
+      const v = Number(input.value);
+      return input.value.trim() !== '' && Number.isFinite(v) && v > 0 ? v : null;
+    };
+    top.addEventListener('input', () => {
+      if (positive(top) === null) return;
+      topLock.checked = true;
+      this.showScale();
+    });
+    diff.addEventListener('input', () => {
+      if (positive(diff) === null) return;
+      diffLock.checked = true;
+      this.showScale();
+    });
+    for (const box of [topLock, diffLock]) box.addEventListener('change', () => this.showScale());
+    const threshold = element('display-threshold', HTMLInputElement);
+    threshold.addEventListener('input', () => {
+      const v = Number(threshold.value);
+      if (threshold.value.trim() === '' || !Number.isFinite(v) || v < 0) return;
+      this.maps.thresholdKpa = v;
+      this.redraw();
+    });
+    const clinical = element('clinical-threshold', HTMLInputElement);
+    const showClinical = element('show-clinical', HTMLInputElement);
+    const setClinical = () => {
+      const v = positive(clinical);
+      this.maps.clinicalKpa = showClinical.checked && v !== null ? v : null;
+      this.redraw();
+    };
+    clinical.addEventListener('input', setClinical);
+    showClinical.addEventListener('change', setClinical);
+  }
+
+  /** The two colour scales: locked ones as typed, the others from the results; then the legend. */
+  showScale() {
     const session = this.session;
     if (session === null) return;
-    this.maps.maxKpa = niceMaxKpa(session.maxKpa);
-    this.maps.differenceLimitKpa = niceMaxKpa(session.maxAbsDifferenceKpa);
+    const top = element('scale-max', HTMLInputElement);
+    const diff = element('difference-max', HTMLInputElement);
+    const typed = (/** @type {HTMLInputElement} */ input) => {
+      const v = Number(input.value);
+      return input.value.trim() !== '' && Number.isFinite(v) && v > 0 ? v : null;
+    };
+    const lockedTop = element('scale-lock', HTMLInputElement).checked ? typed(top) : null;
+    const lockedDiff = element('difference-lock', HTMLInputElement).checked ? typed(diff) : null;
+    this.maps.maxKpa = lockedTop ?? niceMaxKpa(session.maxKpa);
+    this.maps.differenceLimitKpa = lockedDiff ?? niceMaxKpa(session.maxAbsDifferenceKpa);
+    if (lockedTop === null) top.value = String(this.maps.maxKpa);
+    if (lockedDiff === null) diff.value = String(this.maps.differenceLimitKpa);
     drawLegend(
       {
         pressure: canvas('legend-pressure'),
@@ -260,6 +333,14 @@ class Viewer {
       this.maps.maxKpa,
       this.maps.differenceLimitKpa,
     );
+    this.redraw();
+  }
+
+  /** Scale, legend, statistics and charts of the current results. */
+  showResults() {
+    const session = this.session;
+    if (session === null) return;
+    this.showScale();
     showStatistics(
       element('stats-table', HTMLTableElement),
       byId('stats-summary'),

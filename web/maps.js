@@ -97,6 +97,27 @@ export function outlinePath(scheme, rows, cols) {
   return path;
 }
 
+/**
+ * The outline of the cells whose pressure is above `thresholdKpa` (a clinical threshold, e.g.
+ * 200 kPa), in cell coordinates; `labels` is scratch space of rows x cols.
+ * @param {ArrayLike<number>} values rows x cols
+ * @param {number} kpaPerUnit
+ * @param {number} thresholdKpa
+ * @param {number} rows
+ * @param {number} cols
+ * @param {Uint8Array} labels
+ * @returns {Path2D | null} null when no cell is above
+ */
+export function aboveThresholdPath(values, kpaPerUnit, thresholdKpa, rows, cols, labels) {
+  let any = false;
+  for (let i = 0; i < rows * cols; i += 1) {
+    const above = values[i] * kpaPerUnit > thresholdKpa;
+    labels[i] = above ? 1 : 0;
+    any ||= above;
+  }
+  return any ? outlinePath({ labels, names: ['above'] }, rows, cols) : null;
+}
+
 /** Screen direction of each arrow key, canvas pixels (y down). @type {Record<string, [number, number]>} */
 const ARROW_STEPS = { ArrowUp: [0, -1], ArrowDown: [0, 1], ArrowLeft: [-1, 0], ArrowRight: [1, 0] };
 
@@ -150,7 +171,12 @@ export class MapsView {
     this.maxKpa = 400;
     /** The difference map's scale runs from -this to +this, kPa. */
     this.differenceLimitKpa = 400;
+    /** Cells at or below this pressure are not drawn (a display threshold), kPa. */
     this.thresholdKpa = 0;
+    /** Cells above this pressure are outlined on the pressure maps (null: none), kPa. */
+    this.clinicalKpa = /** @type {number | null} */ (null);
+    /** Scratch labels for the clinical outline. */
+    this.aboveLabels = new Uint8Array(0);
     /** @type {Path2D | null} */
     this.outline = null;
     this.showPeaks = true;
@@ -196,6 +222,7 @@ export class MapsView {
     this.inverse = matrix.inverse();
     this.cellPx = cellPx;
     this.keyCell = { row: Math.floor(grid.rows / 2), col: Math.floor(grid.cols / 2) };
+    this.aboveLabels = new Uint8Array(grid.rows * grid.cols);
     this.panels = [this.canvases.measured, this.canvases.simulated, this.canvases.difference].map(
       (canvas) => {
         canvas.width = width;
@@ -232,6 +259,10 @@ export class MapsView {
     for (const panel of this.panels) panel.paint(this.matrix);
     this.drawOverlays(measured.context, this.peakCells[0], frame.measuredCopCells, frame.frame);
     this.drawOverlays(simulated.context, this.peakCells[1], frame.simulatedCopCells, frame.frame);
+    if (this.clinicalKpa !== null) {
+      this.drawAbove(measured.context, frame.measured, kpaPerUnit);
+      this.drawAbove(simulated.context, frame.simulated, kpaPerUnit);
+    }
     this.drawOverlays(difference.context, -1, frame.measuredCopCells, frame.frame);
   }
 
@@ -288,6 +319,25 @@ export class MapsView {
       context.strokeStyle = '#000000';
       context.stroke();
     }
+  }
+
+  /**
+   * Outlines the cells above the clinical threshold (orange over white).
+   * @param {CanvasRenderingContext2D} context under the grid transform
+   * @param {ArrayLike<number>} values
+   * @param {number} kpaPerUnit
+   */
+  drawAbove(context, values, kpaPerUnit) {
+    if (this.grid === null || this.clinicalKpa === null) return;
+    const path = aboveThresholdPath(values, kpaPerUnit, this.clinicalKpa, this.grid.rows, this.grid.cols, this.aboveLabels);
+    if (path === null) return;
+    const px = 1 / (this.cellPx ?? 1);
+    context.lineWidth = 3 * px;
+    context.strokeStyle = '#ffffff';
+    context.stroke(path);
+    context.lineWidth = 1.5 * px;
+    context.strokeStyle = '#e66100';
+    context.stroke(path);
   }
 
   /**

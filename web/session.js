@@ -208,6 +208,12 @@ export class StanceSession {
     return this.cols >= this.rows ? [1, 0] : [0, -1];
   }
 
+  /** The foot's medial direction in grid cells, or null without a foot frame. @returns {[number, number] | null} */
+  medialCells() {
+    if (this.foot === null) return null;
+    return [this.foot.medial[0] / this.colPitchM, this.foot.medial[1] / this.rowPitchM];
+  }
+
   /**
    * Frame `k` of the stance for the maps: views over wasm memory, valid until the next call
    * that may allocate in wasm (draw them at once). The same object is refilled on every call,

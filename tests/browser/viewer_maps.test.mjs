@@ -173,3 +173,77 @@ test('drawPressureMap paints each cell of a rows x cols map in its place', async
   assert.deepEqual(problems, []);
   await page.close();
 });
+
+test('the scales can be typed and locked, low cells hidden, cells above a clinical threshold outlined, and the sides named', async () => {
+  const { page, problems } = await openViewer();
+  await page.selectOption('#regions', 'none');
+  await page.uncheck('#show-peaks');
+  await page.uncheck('#show-cop');
+  const state = () =>
+    page.evaluate(() => {
+      const viewer = /** @type {any} */ (window).stancelab.viewer;
+      const canvas = /** @type {HTMLCanvasElement} */ (document.getElementById('map-measured'));
+      // Read back from a copy made for reading (the page's own canvas is not).
+      const copy = document.createElement('canvas');
+      copy.width = canvas.width;
+      copy.height = canvas.height;
+      const context = copy.getContext('2d', { willReadFrequently: true });
+      context?.drawImage(canvas, 0, 0);
+      const data = context?.getImageData(0, 0, canvas.width, canvas.height).data ?? new Uint8ClampedArray();
+      let [opaque, orange] = [0, 0];
+      for (let i = 0; i < data.length; i += 4) {
+        opaque += data[i + 3] === 255 ? 1 : 0;
+        // The outline's colour (#e66100), allowing for anti-aliasing.
+        orange += data[i] > 200 && data[i + 1] > 70 && data[i + 1] < 130 && data[i + 2] < 40 ? 1 : 0;
+      }
+      return {
+        maxKpa: viewer.maps.maxKpa,
+        differenceLimitKpa: viewer.maps.differenceLimitKpa,
+        topTick: document.querySelector('#legend-pressure-ticks span')?.textContent,
+        diffTick: document.querySelector('#legend-difference-ticks span')?.textContent,
+        opaque,
+        orange,
+        peakKpa: Math.max(...viewer.session.session.measuredFrameView(viewer.session.first + viewer.frame)),
+      };
+    });
+  const auto = await state();
+  assert.equal(Number(await page.inputValue('#scale-max')), auto.maxKpa, 'the automatic top is shown');
+
+  // Typing a top locks it, through a model change too; unlocking goes back to the results'.
+  await page.fill('#scale-max', '120');
+  assert.equal(await page.isChecked('#scale-lock'), true);
+  await page.fill('#difference-max', '30');
+  let s = await state();
+  assert.equal(s.maxKpa, 120);
+  assert.equal(s.topTick, '120 kPa');
+  assert.equal(s.differenceLimitKpa, 30);
+  assert.equal(s.diffTick, '+30 kPa');
+  const k = Number(await page.inputValue('#model-law-stiffness_pa_per_m'));
+  await page.fill('#model-law-stiffness_pa_per_m', String(2 * k));
+  await page.evaluate(() => /** @type {any} */ (window).stancelab.viewer.modelPanel.settled);
+  s = await state();
+  assert.equal(s.maxKpa, 120, 'a locked scale stays through a model change');
+  await page.uncheck('#scale-lock');
+  s = await state();
+  assert.notEqual(s.maxKpa, 120);
+  assert.equal(Number(await page.inputValue('#scale-max')), s.maxKpa);
+
+  // A display threshold hides the low cells.
+  await page.fill('#display-threshold', String(Math.round(s.peakKpa / 2)));
+  const hidden = await state();
+  assert.ok(hidden.opaque < s.opaque && hidden.opaque > 0, `${hidden.opaque} of ${s.opaque} cells' pixels left`);
+  await page.fill('#display-threshold', '0');
+
+  // Cells above the clinical threshold are outlined (none above a threshold over the peak).
+  assert.equal((await state()).orange, 0);
+  await page.fill('#clinical-threshold', String(Math.round(s.peakKpa / 2)));
+  await page.check('#show-clinical');
+  assert.ok((await state()).orange > 0, 'outlined');
+  await page.fill('#clinical-threshold', String(Math.ceil(s.peakKpa + 10)));
+  assert.equal((await state()).orange, 0, 'nothing above the peak');
+
+  // The synthetic right foot, seen from above with the toes up: medial on the left.
+  assert.equal(await page.textContent('#orientation'), 'Seen from above, toes up, heel down; right foot: medial on the left, lateral on the right.');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
