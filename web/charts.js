@@ -74,6 +74,20 @@ export class Charts {
     /** @type {Float64Array} */
     this.timeMs = new Float64Array(0);
     this.frame = 0;
+    // The charts follow the page's width (two a row, one on a narrow screen).
+    new ResizeObserver(() => {
+      const width = this.chartWidth();
+      for (const { plot } of this.charts) {
+        if (plot.width !== width) plot.setSize({ width, height: 170 });
+      }
+      this.setFrame(this.frame);
+    }).observe(container);
+  }
+
+  /** Width of one chart, CSS px: half the container, or all of it when that is narrow. */
+  chartWidth() {
+    const available = this.container.clientWidth || 900;
+    return available < 560 ? Math.max(200, available - 8) : Math.floor(available / 2) - 16;
   }
 
   /**
@@ -98,7 +112,7 @@ export class Charts {
     for (const { plot } of this.charts) plot.destroy();
     this.container.replaceChildren();
     this.timeMs = series.timeMs;
-    const width = Math.max(260, Math.floor((this.container.clientWidth || 900) / 2) - 16);
+    const width = this.chartWidth();
     this.charts = specs.map((spec) => {
       const figure = document.createElement('figure');
       figure.className = 'chart';
