@@ -1,6 +1,7 @@
 // Time-series charts of one stance with uPlot (small, fast, columnar typed arrays in):
-// vertical force, peak pressure, contact area and the CoP path (anterior and medial position),
-// simulated against measured. A vertical line tied to the scrubber marks the current frame;
+// vertical force, peak pressure, contact area, the CoP path (anterior and medial position) and
+// its speed, and force and contact area by region (hind-, mid-, forefoot), simulated against
+// measured. A vertical line tied to the scrubber marks the current frame;
 // moving it is one style change per chart, never a redraw.
 
 import uPlot from 'uplot';
@@ -30,7 +31,22 @@ const SIMULATED_COLOUR = '#d55e00';
  * @property {ArrayLike<number>} simulatedCopApMm
  * @property {ArrayLike<number>} measuredCopMlMm CoP along the medial axis, mm
  * @property {ArrayLike<number>} simulatedCopMlMm
+ * @property {ArrayLike<number>} [measuredCopSpeedMmS] CoP speed over the plate, mm/s
+ * @property {ArrayLike<number>} [simulatedCopSpeedMmS]
+ * @property {RegionSeries[]} [regions] force and contact area of hind-, mid- and forefoot
  */
+
+/**
+ * @typedef {object} RegionSeries
+ * @property {string} name
+ * @property {ArrayLike<number>} measuredForceN
+ * @property {ArrayLike<number>} simulatedForceN
+ * @property {ArrayLike<number>} measuredAreaCm2
+ * @property {ArrayLike<number>} simulatedAreaCm2
+ */
+
+/** A colour per region (Okabe-Ito): hindfoot green, midfoot purple, forefoot orange. */
+const REGION_COLOURS = /** @type {Record<string, string>} */ ({ hindfoot: '#009e73', midfoot: '#cc79a7', forefoot: '#e69f00' });
 
 /** @param {StanceSeries} s @returns {ChartSpec[]} */
 export function chartSpecs(s) {
@@ -53,7 +69,28 @@ export function chartSpecs(s) {
         { label: 'simulated ML', values: s.simulatedCopMlMm, colour: SIMULATED_COLOUR, dash: [4, 3] },
       ],
     },
+    ...(s.measuredCopSpeedMmS && s.simulatedCopSpeedMmS
+      ? [{ id: 'cop-speed', title: 'CoP speed', unit: 'mm/s', series: pair(s.measuredCopSpeedMmS, s.simulatedCopSpeedMmS) }]
+      : []),
+    ...(s.regions && s.regions.length > 0
+      ? [
+          { id: 'region-force', title: 'Force by region (measured solid, simulated dashed)', unit: 'N', series: regionPairs(s.regions, 'ForceN') },
+          { id: 'region-area', title: 'Contact area by region (measured solid, simulated dashed)', unit: 'cm²', series: regionPairs(s.regions, 'AreaCm2') },
+        ]
+      : []),
   ];
+}
+
+/**
+ * Measured (solid) and simulated (dashed) series of each region, in the region's colour.
+ * @param {RegionSeries[]} regions
+ * @param {'ForceN' | 'AreaCm2'} quantity
+ */
+function regionPairs(regions, quantity) {
+  return regions.flatMap((r) => [
+    { label: `${r.name} measured`, values: r[`measured${quantity}`], colour: REGION_COLOURS[r.name] ?? '#000000' },
+    { label: `${r.name} simulated`, values: r[`simulated${quantity}`], colour: REGION_COLOURS[r.name] ?? '#000000', dash: [4, 3] },
+  ]);
 }
 
 /** uPlot wants null, not NaN, for gaps. @param {ArrayLike<number>} values */

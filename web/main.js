@@ -10,7 +10,7 @@ import { EXAMPLES, Loader } from './loader.js';
 import { MapsView } from './maps.js';
 import { ModelPanel } from './model_panel.js';
 import { StanceSession } from './session.js';
-import { showStatistics, statisticsCsv } from './stats_table.js';
+import { showRegionTable, showStatistics, statisticsCsv } from './stats_table.js';
 import { setUpTabs } from './tabs.js';
 import { Timeline } from './timeline.js';
 
@@ -107,6 +107,12 @@ class Viewer {
       },
       async (bytes, fileName, importOptions) => this.open(bytes, fileName, { importOptions }),
     );
+    /** What the maps show: the current frame, or each cell's peak over the stance. */
+    this.mapView = 'frame';
+    element('map-view', HTMLSelectElement).addEventListener('change', (event) => {
+      this.mapView = /** @type {HTMLSelectElement} */ (event.target).value === 'peak' ? 'peak' : 'frame';
+      this.redraw();
+    });
     const regions = element('regions', HTMLSelectElement);
     regions.addEventListener('change', () => this.showRegions());
     for (const [id, key] of /** @type {const} */ ([['show-peaks', 'showPeaks'], ['show-cop', 'showCop']])) {
@@ -348,6 +354,7 @@ class Viewer {
       (frame) => this.timeline.seek(frame - session.first),
       { first: session.first, drive: session.drive },
     );
+    showRegionTable(element('regions-table', HTMLTableElement), session.statistics);
     this.charts.setSeries(session.series);
     this.charts.setFrame(this.frame);
   }
@@ -367,8 +374,17 @@ class Viewer {
     const session = this.session;
     if (session === null) return;
     this.frame = frame;
-    this.maps.draw(session.frame(frame));
+    this.maps.draw(this.mapFrame(session, frame));
     this.charts.setFrame(frame);
+  }
+
+  /**
+   * The maps' values: stance frame `frame`, or the whole-stance peak picture.
+   * @param {StanceSession} session
+   * @param {number} frame
+   */
+  mapFrame(session, frame) {
+    return this.mapView === 'peak' ? session.peakFrame() : session.frame(frame);
   }
 
   /** @param {{ row: number, col: number } | null} cell */
@@ -380,7 +396,7 @@ class Viewer {
       return;
     }
     const index = cell.row * session.cols + cell.col;
-    const { measured, simulated } = session.frame(this.frame);
+    const { measured, simulated } = this.mapFrame(session, this.frame);
     const m = measured[index];
     const s = simulated[index];
     const region = (/** @type {string} */ scheme) => {
@@ -388,7 +404,8 @@ class Viewer {
       const label = labels[index];
       return label > 0 ? names[label - 1] : 'outside';
     };
-    hover.textContent = `row ${cell.row}, column ${cell.col}: measured ${m.toFixed(1)} kPa, simulated ${s.toFixed(1)} kPa, difference ${(s - m).toFixed(1)} kPa; region ${region('subarea')} (${region('fine')})`;
+    const what = this.mapView === 'peak' ? ' (peak over the stance)' : '';
+    hover.textContent = `row ${cell.row}, column ${cell.col}${what}: measured ${m.toFixed(1)} kPa, simulated ${s.toFixed(1)} kPa, difference ${(s - m).toFixed(1)} kPa; region ${region('subarea')} (${region('fine')})`;
   }
 
   wireExports() {
@@ -426,6 +443,17 @@ class Viewer {
       simulated_cop_ap_mm: s.simulatedCopApMm,
       measured_cop_ml_mm: s.measuredCopMlMm,
       simulated_cop_ml_mm: s.simulatedCopMlMm,
+      ...(s.measuredCopSpeedMmS && s.simulatedCopSpeedMmS
+        ? { measured_cop_speed_mm_s: s.measuredCopSpeedMmS, simulated_cop_speed_mm_s: s.simulatedCopSpeedMmS }
+        : {}),
+      ...Object.fromEntries(
+        (s.regions ?? []).flatMap((r) => [
+          [`measured_${r.name}_force_n`, r.measuredForceN],
+          [`simulated_${r.name}_force_n`, r.simulatedForceN],
+          [`measured_${r.name}_contact_area_cm2`, r.measuredAreaCm2],
+          [`simulated_${r.name}_contact_area_cm2`, r.simulatedAreaCm2],
+        ]),
+      ),
     });
   }
 }

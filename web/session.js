@@ -130,6 +130,8 @@ export class StanceSession {
     this.foot = readFootAxes(session);
     /** @type {any} seed 000 statistics (the module's StanceComparison) */
     this.statistics = null;
+    /** @type {{ measured: Float32Array, simulated: Float32Array } | null} */
+    this.peaks = null;
     /** @type {BackgroundSimulator | null} the worker that simulates model changes, once one is made */
     this.simulator = null;
     /** @type {any} the full ModelConfig in use */
@@ -156,6 +158,8 @@ export class StanceSession {
   /** Re-reads everything that depends on the model. */
   refresh() {
     const s = this.session;
+    /** @type {{ measured: Float32Array, simulated: Float32Array } | null} whole-stance peaks, made when first asked for */
+    this.peaks = null;
     /** @type {(q: string, which: string) => Float64Array} */
     const stanceSeries = (q, which) => s.series(q, which).slice(this.first, this.first + this.frameCount);
     this.statistics = s.statistics();
@@ -185,7 +189,17 @@ export class StanceSession {
     this.measuredCopCells = measuredCop.cells;
     this.simulatedCopCells = simulatedCop.cells;
     const start = this.timesS[0] ?? 0;
+    const regions = ['hindfoot', 'midfoot', 'forefoot'].map((name) => ({
+      name,
+      measuredForceN: s.areaSeries(name, 'measured', 'force_n'),
+      simulatedForceN: s.areaSeries(name, 'simulated', 'force_n'),
+      measuredAreaCm2: s.areaSeries(name, 'measured', 'contact_area_cm2'),
+      simulatedAreaCm2: s.areaSeries(name, 'simulated', 'contact_area_cm2'),
+    }));
     this.series = {
+      measuredCopSpeedMmS: copSpeedMmS(stanceSeries('cop_x_m', 'measured'), stanceSeries('cop_y_m', 'measured'), this.timesS),
+      simulatedCopSpeedMmS: copSpeedMmS(stanceSeries('cop_x_m', 'simulated'), stanceSeries('cop_y_m', 'simulated'), this.timesS),
+      regions,
       timeMs: this.timesS.map((/** @type {number} */ t) => (t - start) * 1e3),
       measuredForceN: stanceSeries('force_n', 'measured'),
       simulatedForceN: stanceSeries('force_n', 'simulated'),
@@ -230,6 +244,37 @@ export class StanceSession {
     frame.simulatedCopCells = this.simulatedCopCells;
     frame.frame = k;
     return frame;
+  }
+
+  /**
+   * The whole-stance peak picture for the maps: each cell's largest pressure over the stance's
+   * frames, measured and simulated (kPa, copies made once per model), with the whole CoP path.
+   * @returns {import('./maps.js').MapFrame}
+   */
+  peakFrame() {
+    if (this.peaks === null) {
+      const cells = this.rows * this.cols;
+      const measured = new Float32Array(cells);
+      const simulated = new Float32Array(cells);
+      for (let k = 0; k < this.frameCount; k += 1) {
+        // Views allocate nothing in wasm memory: both stay valid through the loop body.
+        const m = this.session.measuredFrameView(this.first + k);
+        const sim = this.session.simulatedFrameView(this.first + k);
+        for (let i = 0; i < cells; i += 1) {
+          if (m[i] > measured[i]) measured[i] = m[i];
+          if (sim[i] > simulated[i]) simulated[i] = sim[i];
+        }
+      }
+      this.peaks = { measured, simulated };
+    }
+    return {
+      measured: this.peaks.measured,
+      simulated: this.peaks.simulated,
+      kpaPerUnit: 1,
+      measuredCopCells: this.measuredCopCells,
+      simulatedCopCells: this.simulatedCopCells,
+      frame: this.frameCount - 1,
+    };
   }
 
   /**
@@ -290,7 +335,7 @@ export class StanceSession {
         instants: this.instants,
         comparison: this.statistics,
         series: Object.fromEntries(
-          Object.entries(this.series).map(([key, values]) => [key, Array.from(values)]),
+          Object.entries(this.series).map(([key, values]) => [key, Array.isArray(values) ? values : Array.from(/** @type {ArrayLike<number>} */ (values))]),
         ),
       },
       null,
@@ -303,6 +348,29 @@ export class StanceSession {
     this.simulator = null;
     this.session.free();
   }
+}
+
+/**
+ * The CoP's speed over the plate, mm/s, by central differences (one-sided at the ends and
+ * next to a frame without a CoP); NaN where it cannot be taken.
+ * @param {ArrayLike<number>} x m
+ * @param {ArrayLike<number>} y m
+ * @param {ArrayLike<number>} t s
+ * @returns {Float64Array}
+ */
+export function copSpeedMmS(x, y, t) {
+  const n = x.length;
+  const out = new Float64Array(n).fill(Number.NaN);
+  const ok = (/** @type {number} */ k) => k >= 0 && k < n && Number.isFinite(x[k]) && Number.isFinite(y[k]) && Number.isFinite(t[k]);
+  for (let k = 0; k < n; k += 1) {
+    if (!ok(k)) continue;
+    const a = ok(k - 1) ? k - 1 : k;
+    const b = ok(k + 1) ? k + 1 : k;
+    const dt = t[b] - t[a];
+    if (a === b || !(dt > 0)) continue;
+    out[k] = (Math.hypot(x[b] - x[a], y[b] - y[a]) / dt) * 1e3;
+  }
+  return out;
 }
 
 /** @returns {import('./charts.js').StanceSeries} */

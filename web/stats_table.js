@@ -1,6 +1,7 @@
 // The seed 000 statistics of the open trial: per instant (IC, LR, MS, PO) and region, the
 // peak pressures and their error (% of the maximal measured peak), the peak-location errors
-// (% of foot length and width), contact area and force; and the whole-stance summary. Each
+// (% of foot length and width), contact area and force; per region over the whole stance the
+// pressure- and force-time integrals (PTI, FTI) and the force RMSE; and the summary. Each
 // number's cell keeps the module's value in data-value, the text is rounded for people.
 
 /**
@@ -143,4 +144,49 @@ export function statisticsCsv(statistics) {
     lines.push(`${path.join('.')},${typeof value === 'number' ? value : ''}`);
   }
   return `${lines.join('\n')}\n`;
+}
+
+/**
+ * Columns of the regions table: key in the module's area entry, header, decimals.
+ * @type {[string, string, number][]}
+ */
+export const REGION_COLUMNS = [
+  ['measured_pti_kpa_s', 'measured PTI (kPa·s)', 1],
+  ['simulated_pti_kpa_s', 'simulated PTI (kPa·s)', 1],
+  ['measured_fti_n_s', 'measured FTI (N·s)', 1],
+  ['simulated_fti_n_s', 'simulated FTI (N·s)', 1],
+  ['force_rmse_n', 'force RMSE (N)', 1],
+];
+
+/**
+ * The whole-stance numbers of each region: pressure-time integral of its peak pressure,
+ * force-time integral, and the force RMSE over the stance (the module's `areas`).
+ * @param {HTMLTableElement} table
+ * @param {any} statistics the module's `statistics()`
+ */
+export function showRegionTable(table, statistics) {
+  table.replaceChildren();
+  table.createCaption().textContent = 'Regions over the whole stance';
+  const head = table.createTHead().insertRow();
+  for (const text of ['region', ...REGION_COLUMNS.map((c) => c[1])]) {
+    const th = document.createElement('th');
+    th.scope = 'col';
+    th.textContent = text;
+    head.append(th);
+  }
+  const body = table.createTBody();
+  for (const entry of statistics?.areas ?? []) {
+    const row = body.insertRow();
+    row.dataset.area = entry.area_name ?? areaLabel(entry.area);
+    const th = document.createElement('th');
+    th.scope = 'row';
+    th.textContent = row.dataset.area ?? '';
+    row.append(th);
+    for (const [key, , decimals] of REGION_COLUMNS) {
+      const cell = row.insertCell();
+      cell.dataset.key = key;
+      cell.dataset.value = String(entry[key]);
+      cell.textContent = formatNumber(entry[key], decimals);
+    }
+  }
 }

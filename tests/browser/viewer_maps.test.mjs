@@ -247,3 +247,54 @@ test('the scales can be typed and locked, low cells hidden, cells above a clinic
   assert.deepEqual(problems, []);
   await page.close();
 });
+
+test('the whole-stance peak picture, the regions table and the region and CoP-speed charts hold the module numbers', async () => {
+  const { page, problems } = await openViewer();
+  await page.selectOption('#map-view', 'peak');
+  const peak = await page.evaluate(() => {
+    const viewer = /** @type {any} */ (window).stancelab.viewer;
+    const session = viewer.session;
+    const picture = session.peakFrame();
+    const series = session.session.series('peak_kpa', 'measured').slice(session.first, session.first + session.frameCount);
+    return { pictureMax: Math.max(...picture.measured), seriesMax: Math.max(...series), simulatedMax: Math.max(...picture.simulated), simulatedSeriesMax: Math.max(...session.session.series('peak_kpa', 'simulated').slice(session.first, session.first + session.frameCount)) };
+  });
+  // Each cell's peak over the stance: its largest cell is the largest per-frame peak (f32 kPa).
+  assert.ok(Math.abs(peak.pictureMax - peak.seriesMax) <= 1e-4 * peak.seriesMax, JSON.stringify(peak));
+  assert.ok(Math.abs(peak.simulatedMax - peak.simulatedSeriesMax) <= 1e-4 * peak.simulatedSeriesMax, JSON.stringify(peak));
+  await page.focus('#map-measured');
+  assert.match((await page.textContent('#hover')) ?? '', /^row \d+, column \d+ \(peak over the stance\): measured/);
+
+  // The regions table shows the module's PTI, FTI and force RMSE per area.
+  const table = await page.evaluate(() => {
+    const viewer = /** @type {any} */ (window).stancelab.viewer;
+    const rows = [...document.querySelectorAll('#regions-table tbody tr')].map((row) => ({
+      area: /** @type {HTMLElement} */ (row).dataset.area,
+      cells: [.../** @type {NodeListOf<HTMLElement>} */ (row.querySelectorAll('td[data-key]'))].map((td) => [td.dataset.key ?? '', td.textContent]),
+    }));
+    return { rows, areas: viewer.session.session.statistics().areas };
+  });
+  assert.equal(table.rows.length, table.areas.length);
+  assert.ok(table.rows.length >= 4);
+  table.rows.forEach((row, i) => {
+    for (const [key, text] of row.cells) assert.equal(text, Number(table.areas[i][key]).toFixed(1), `${row.area} ${key}`);
+  });
+
+  // Charts: CoP speed, force and contact area by region; each region's force is at most the
+  // whole foot's at every frame.
+  const charts = await page.$$eval('#charts figure.chart', (figures) => figures.map((f) => /** @type {HTMLElement} */ (f).dataset.chart));
+  assert.deepEqual(charts, ['force', 'peak', 'area', 'cop', 'cop-speed', 'region-force', 'region-area']);
+  const forces = await page.evaluate(() => {
+    const s = /** @type {any} */ (window).stancelab.viewer.session.series;
+    return { foot: Array.from(s.measuredForceN), regions: s.regions.map((/** @type {any} */ r) => Array.from(r.measuredForceN)), speed: Array.from(s.measuredCopSpeedMmS) };
+  });
+  for (let k = 0; k < forces.foot.length; k += 1) {
+    const sum = forces.regions.reduce((/** @type {number} */ a, /** @type {number[]} */ r) => a + (r[k] ?? 0), 0);
+    assert.ok(sum <= forces.foot[k] * (1 + 1e-9) + 1e-9, `frame ${k}: regions ${sum} N over the foot's ${forces.foot[k]} N`);
+  }
+  // Walking: the CoP moves along the foot at tens to hundreds of mm/s over most of the stance.
+  const finite = forces.speed.filter(Number.isFinite).sort((a, b) => a - b);
+  const median = finite[Math.floor(finite.length / 2)];
+  assert.ok(median > 20 && median < 2000, `median CoP speed ${median} mm/s`);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
