@@ -411,20 +411,49 @@ class Viewer {
   wireExports() {
     const name = () => stem(this.session?.fileName ?? 'trial');
     element('export-png', HTMLButtonElement).addEventListener('click', async () => {
-      download(await canvasPng(this.maps.composite()), `${name()}_maps_frame${this.frame}.png`);
+      const tickTexts = (/** @type {string} */ id) => [...byId(id).children].map((t) => t.textContent ?? '');
+      const legends = [
+        { canvas: canvas('legend-pressure'), ticks: tickTexts('legend-pressure-ticks'), title: 'pressure' },
+        { canvas: canvas('legend-difference'), ticks: tickTexts('legend-difference-ticks'), title: 'difference' },
+      ];
+      download(await canvasPng(this.maps.composite(this.reportLines(), legends)), `${name()}_maps_frame${this.frame}.png`);
     });
+    const commented = () => this.reportLines().map((line) => `# ${line}\n`).join('');
     element('export-stats-csv', HTMLButtonElement).addEventListener('click', () => {
       if (this.session === null) return;
-      download(new Blob([statisticsCsv(this.session.statistics)], { type: 'text/csv' }), `${name()}_statistics.csv`);
+      download(new Blob([commented() + statisticsCsv(this.session.statistics)], { type: 'text/csv' }), `${name()}_statistics.csv`);
     });
     element('export-series-csv', HTMLButtonElement).addEventListener('click', () => {
       if (this.session === null) return;
-      download(new Blob([this.seriesCsv()], { type: 'text/csv' }), `${name()}_series.csv`);
+      download(new Blob([commented() + this.seriesCsv()], { type: 'text/csv' }), `${name()}_series.csv`);
     });
     element('export-json', HTMLButtonElement).addEventListener('click', () => {
       if (this.session === null) return;
       download(new Blob([this.session.resultsJson()], { type: 'application/json' }), `${name()}_results.json`);
     });
+  }
+
+  /**
+   * What a saved figure or table is of, a line each: the trial, stance and side, the time
+   * shown, the model, the scales; the CSVs carry them as `#` comment lines.
+   * @returns {string[]}
+   */
+  reportLines() {
+    const session = this.session;
+    if (session === null) return [];
+    const stance = session.stances[session.stanceIndex];
+    const t = session.timesS[this.frame] ?? 0;
+    const start = session.timesS[0] ?? 0;
+    const law = session.model?.law ?? {};
+    const k = typeof law.stiffness_pa_per_m === 'number' ? `, k ${(law.stiffness_pa_per_m / 1e6).toPrecision(4)} MPa/m` : '';
+    const c = typeof law.dissipation_s_per_m === 'number' ? `, c ${law.dissipation_s_per_m.toPrecision(3)} s/m` : '';
+    const shape = [session.model?.relief ? 'personal relief' : '', session.model?.outline ? 'personal outline' : ''].filter(Boolean).join(', ');
+    const shown = this.mapView === 'peak' ? 'maps: each cell’s peak over the stance' : `frame ${this.frame} of ${session.frameCount} (${((t - start) * 1e3).toFixed(0)} ms, ${session.frameCount > 1 ? ((100 * this.frame) / (session.frameCount - 1)).toFixed(1) : '0.0'} % of stance)`;
+    return [
+      `stancelab ${wasm.version()}: trial ${session.fileName}, stance ${session.stanceIndex + 1}${stance ? ` (${(stance.start_s * 1e3).toFixed(0)}-${(stance.end_s * 1e3).toFixed(0)} ms)` : ''}, ${session.side} foot, loads from ${session.drive === 'force_plate' ? 'the force plate' : 'the pressure maps'}`,
+      `${shown}; model ${session.modelName}${k}${c}${shape ? `, ${shape}` : ''}`,
+      `pressure scale 0-${this.maps.maxKpa} kPa, difference ±${this.maps.differenceLimitKpa} kPa (simulated − measured); exported ${new Date().toISOString()}`,
+    ];
   }
 
   /** The chart series as CSV, snake_case headers with units. */

@@ -358,20 +358,51 @@ export class MapsView {
     return { row, col };
   }
 
-  /** The three maps side by side on one canvas, for the PNG export. @returns {HTMLCanvasElement} */
-  composite() {
+  /**
+   * The three maps side by side on one canvas, for the PNG export: a header of `lines` (trial,
+   * time, model), the maps with their titles, and each legend ramp with its tick labels.
+   * @param {string[]} [lines]
+   * @param {{ canvas: HTMLCanvasElement, ticks: string[], title: string }[]} [legends]
+   * @returns {HTMLCanvasElement}
+   */
+  composite(lines = [], legends = []) {
     const canvases = [this.canvases.measured, this.canvases.simulated, this.canvases.difference];
+    const titles = ['Measured', 'Simulated', 'Simulated − measured'];
     const gap = 16;
+    const lineHeight = 18;
+    const header = lines.length * lineHeight + (lines.length > 0 ? 8 : 0) + lineHeight;
+    const legendWidth = legends.length * 110;
+    const mapsWidth = canvases.reduce((sum, c) => sum + c.width, 0) + gap * (canvases.length - 1);
+    const mapsHeight = Math.max(...canvases.map((c) => c.height), ...legends.map(() => 256 + lineHeight));
     const out = document.createElement('canvas');
-    out.width = canvases.reduce((sum, c) => sum + c.width, 0) + gap * (canvases.length - 1);
-    out.height = Math.max(...canvases.map((c) => c.height));
+    out.width = mapsWidth + (legends.length > 0 ? gap + legendWidth : 0);
+    out.height = header + mapsHeight;
     const context = out.getContext('2d');
     if (context === null) throw new Error('this browser has no 2D canvas');
+    context.fillStyle = '#ffffff';
+    context.fillRect(0, 0, out.width, out.height);
+    context.fillStyle = '#000000';
+    context.font = '13px sans-serif';
+    context.textBaseline = 'top';
+    lines.forEach((line, i) => context.fillText(line, 0, i * lineHeight));
     let x = 0;
-    for (const canvas of canvases) {
-      context.drawImage(canvas, x, 0);
+    const top = header - lineHeight;
+    canvases.forEach((canvas, i) => {
+      context.fillText(titles[i], x, top);
+      context.drawImage(canvas, x, header);
       x += canvas.width + gap;
-    }
+    });
+    legends.forEach((legend, i) => {
+      const left = mapsWidth + gap + i * 110;
+      context.fillText(legend.title, left, top);
+      context.drawImage(legend.canvas, left, header, 24, 256);
+      legend.ticks.forEach((tick, k) => {
+        const y = header + (legend.ticks.length === 1 ? 0 : (k * 256) / (legend.ticks.length - 1));
+        context.textBaseline = k === 0 ? 'top' : k === legend.ticks.length - 1 ? 'bottom' : 'middle';
+        context.fillText(tick, left + 30, y);
+      });
+      context.textBaseline = 'top';
+    });
     return out;
   }
 }

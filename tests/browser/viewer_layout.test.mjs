@@ -66,3 +66,29 @@ test('the maps are on the first screen at 1440 x 900, and nothing scrolls sidewa
   assert.deepEqual(problems, []);
   await page.close();
 });
+
+test('printing shows the maps and tables without the file pickers, tabs and buttons', async () => {
+  const { page, problems } = await openViewer();
+  await page.emulateMedia({ media: 'print' });
+  const shown = await page.evaluate(() => {
+    const visible = (/** @type {string} */ selector) => {
+      const e = document.querySelector(selector);
+      return e !== null && getComputedStyle(e).display !== 'none' && e.getBoundingClientRect().height > 0;
+    };
+    return {
+      pickers: visible('.open-row'),
+      tabs: visible('#tabs'),
+      exports: visible('#export'),
+      maps: visible('#map-measured'),
+      legend: visible('#legend-pressure'),
+      table: visible('#stats-table'),
+      model: visible('#model-form'),
+      info: visible('#trial-info'),
+    };
+  });
+  assert.deepEqual(shown, { pickers: false, tabs: false, exports: false, maps: true, legend: true, table: true, model: true, info: true });
+  const pdf = await page.pdf({ format: 'A4' });
+  assert.ok(pdf.length > 10_000, `a ${pdf.length}-byte PDF`);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
