@@ -56,6 +56,11 @@ function fmt(v, digits = 3) {
 export function drawResidual(canvas, values, rows, cols, limitKpa) {
   canvas.width = cols;
   canvas.height = rows;
+  // Shown at the size of the page's maps, each cell a sharp square.
+  const cellPx = Math.max(3, Math.floor(360 / Math.max(rows, cols, 1)));
+  canvas.style.width = `${cols * cellPx}px`;
+  canvas.style.height = `${rows * cellPx}px`;
+  canvas.style.imageRendering = 'pixelated';
   const ctx = canvas.getContext('2d');
   if (ctx === null) return;
   const image = ctx.createImageData(cols, rows);
@@ -85,10 +90,63 @@ function peakErrors(comparison) {
   /** @type {Map<string, number | null>} */
   const out = new Map();
   for (const m of comparison?.instants ?? []) {
-    const area = typeof m.area === 'string' ? m.area : JSON.stringify(m.area);
-    out.set(`${m.instant} ${area}`, m.peak_error_pct ?? null);
+    out.set(`${m.instant} ${areaName(m.area)}`, m.peak_error_pct ?? null);
   }
   return out;
+}
+
+/**
+ * An area as people say it: "foot", "forefoot", "MTH 1" (serde writes `{"subarea": ...}`).
+ * @param {unknown} area
+ * @returns {string}
+ */
+export function areaName(area) {
+  if (typeof area === 'string') return area;
+  if (area !== null && typeof area === 'object') {
+    const values = Object.values(area);
+    if (values.length === 1 && typeof values[0] === 'string') return values[0].replaceAll('_', ' ');
+  }
+  return String(area);
+}
+
+/** What each catalogue effect means, for people. */
+export const EFFECT_WORDS = /** @type {Record<string, string>} */ ({
+  damping: 'damping: the tissue loses energy as it is loaded and unloaded',
+  'nonlinear-stiffness': 'nonlinear stiffness: the tissue stiffens as it is compressed',
+  'regional-stiffness': 'regional stiffness: heel, midfoot and forefoot tissue differ in stiffness',
+  'thickness-stiffness': 'thickness-following stiffness: thinner tissue is stiffer',
+  'geometry-offset': 'geometry offset: the foot sits shifted or turned from where the model puts it',
+  'toe-flexion': 'toe flexion: the toes bend more at push-off than the model bends them',
+  'sensor-blur': 'sensor blur: the sensor spreads each pressure over its neighbours',
+  'sensor-saturation': 'sensor saturation: the sensor clips high pressures',
+});
+
+/**
+ * A fitted parameter's name as people read it: `damping.dissipation_s_per_m` ->
+ * `dissipation (s/m)`, `stiffness_pa_per_m` -> `stiffness (MPa/m)` with its value scaled.
+ * @param {string} name
+ * @param {{ value: number, standard_error: number | null }} estimate
+ * @returns {string}
+ */
+export function parameterWords(name, estimate) {
+  const key = name.split('.').pop() ?? name;
+  const units = /** @type {[string, string, number][]} */ ([
+    ['_pa_per_m', 'MPa/m', 1e-6],
+    ['_s_per_m', 's/m', 1],
+    ['_cells', 'cells', 1],
+    ['_rad', '°', 180 / Math.PI],
+    ['_pa', 'kPa', 1e-3],
+    ['_m', 'mm', 1e3],
+  ]);
+  for (const [suffix, unit, scale] of units) {
+    if (key.endsWith(suffix)) {
+      const label = key.slice(0, -suffix.length).replaceAll('_', ' ');
+      const se = estimate.standard_error === null || estimate.standard_error === undefined ? 'no standard error' : `± ${fmt(scale * estimate.standard_error, 2)}`;
+      return `${label} ${fmt(scale * estimate.value, 4)} ${unit} (${se})`;
+    }
+  }
+  const se = estimate.standard_error === null || estimate.standard_error === undefined ? 'no standard error' : `± ${fmt(estimate.standard_error, 2)}`;
+  return `${key.replaceAll('_', ' ')} ${fmt(estimate.value, 4)} (${se})`;
 }
 
 /**
@@ -287,24 +345,24 @@ export function mountDiagnosePanel(container, { getTrialBytes, onModel }) {
         : `Nothing named. Held-out RMSE ${fmt(d.base.rmse_held_out_kpa)} kPa.`;
     if (d.unexplained) status.textContent += ` Unexplained: ${d.unexplained.summary}.`;
     results.append(soleSection(d, maps.outline, maps.personalOutline ?? null));
-    for (const step of d.steps) {
+    d.steps.forEach((/** @type {any} */ step, /** @type {number} */ i) => {
       const box = el('div', { class: 'diagnose-step' });
-      box.append(el('h4', {}, `${step.effect}: ${fmt(step.error_before)} -> ${fmt(step.error_after)} kPa`));
+      box.append(el('h4', {}, `Step ${i + 1}: ${EFFECT_WORDS[step.effect] ?? step.effect}`));
+      box.append(el('p', {}, `Adding it lowers the error on the frames held out of the fit from ${fmt(step.error_before)} to ${fmt(step.error_after)} kPa.`));
       const params = el('ul');
       for (const [name, e] of Object.entries(step.parameters)) {
-        const est = /** @type {{ value: number, standard_error: number }} */ (e);
-        params.append(el('li', {}, `${name} = ${fmt(est.value, 4)} \u00b1 ${fmt(est.standard_error, 2)}`));
+        params.append(el('li', {}, parameterWords(name, /** @type {any} */ (e))));
       }
       box.append(params);
-      const table = el('table');
-      table.append(el('tr', {}, ''));
+      const table = el('table', { class: 'diagnose-candidates' });
+      table.append(el('caption', {}, 'Every effect tried at this step (lower held-out error is better)'));
       const head = el('tr');
-      for (const h of ['candidate', 'held-out kPa', 'gain', '\u0394BIC']) head.append(el('th', {}, h));
+      for (const h of ['effect', 'held-out error (kPa)', 'improvement', 'evidence for it (\u0394BIC, negative favours it)']) head.append(el('th', { scope: 'col' }, h));
       table.append(head);
       for (const c of step.evidence.candidates) {
         const row = el('tr');
-        row.append(el('td', {}, c.effect), el('td', {}, fmt(c.rmse_held_out_kpa)),
-          el('td', {}, `${fmt(100 * c.relative_gain, 2)} %`), el('td', {}, fmt(c.delta_bic, 3)));
+        row.append(el('td', {}, c.effect.replaceAll('-', ' ')), el('td', {}, fmt(c.rmse_held_out_kpa)),
+          el('td', {}, `${(100 * c.relative_gain).toFixed(1)} %`), el('td', {}, Number.isFinite(c.delta_bic) ? c.delta_bic.toFixed(0) : '-'));
         table.append(row);
       }
       box.append(table);
@@ -315,17 +373,22 @@ export function mountDiagnosePanel(container, { getTrialBytes, onModel }) {
         box.append(el('p', {}, `Refitted in full (lowest named): ${refits}`));
       }
       const sig = step.evidence.signatures;
-      box.append(el('p', {}, `Evidence: ${step.evidence.clusters.significant.length} significant clusters ` +
+      const details = el('details');
+      details.append(el('summary', {}, 'Technical evidence'));
+      box.append(details);
+      details.append(el('p', {}, `Evidence: ${step.evidence.clusters.significant.length} significant clusters ` +
         `(noise ${fmt(step.evidence.clusters.sigma_kpa)} kPa); rate r = ${fmt(sig.rate_correlation, 2)}, ` +
         `gradient r = ${fmt(sig.anterior_gradient_correlation, 2)}/${fmt(sig.medial_gradient_correlation, 2)}, ` +
         `laplacian r = ${fmt(sig.laplacian_correlation, 2)}, plateau ${fmt(100 * sig.plateau_fraction, 2)} %, ` +
         `${sig.ceiling_readings} readings at the maximum`));
       results.append(box);
-    }
+    });
     // Residual maps before / after with a frame slider.
     const cells = maps.rows * maps.cols;
-    let limit = 1;
-    for (const v of maps.before) limit = Math.max(limit, Math.abs(v));
+    // The colour scale's end at the 99th percentile of the residuals before, so that a few
+    // extreme cells do not wash out the rest (larger ones are drawn at full colour).
+    const magnitudes = Float32Array.from(maps.before.filter((v) => v !== 0), Math.abs).sort();
+    const limit = Math.max(1, magnitudes[Math.floor(0.99 * (magnitudes.length - 1))] ?? 1);
     const before = /** @type {HTMLCanvasElement} */ (el('canvas', { class: 'diagnose-map', title: 'residual before' }));
     const after = /** @type {HTMLCanvasElement} */ (el('canvas', { class: 'diagnose-map', title: 'residual after' }));
     const slider = /** @type {HTMLInputElement} */ (el('input', { type: 'range', min: '0', max: String(Math.max(0, maps.frames - 1)), value: String(Math.floor(maps.frames / 2)) }));
@@ -336,7 +399,7 @@ export function mountDiagnosePanel(container, { getTrialBytes, onModel }) {
     };
     slider.addEventListener('input', draw);
     const figure = el('figure');
-    figure.append(before, after, slider, el('figcaption', {}, `Residual (simulated - measured) before | after, \u00b1${fmt(limit)} kPa`));
+    figure.append(before, after, slider, el('figcaption', {}, `Where the model misses, before the first step (left) and with the final model (right): simulated minus measured pressure on the sensor grid, red where the simulation is higher, blue where it is lower, on \u00b1${fmt(limit)} kPa (99 % of the residuals before; larger ones at full colour); the slider picks the frame.`));
     results.append(figure);
     draw();
     // Seed 000 peak-pressure errors before / after.
@@ -344,7 +407,7 @@ export function mountDiagnosePanel(container, { getTrialBytes, onModel }) {
     const a = peakErrors(d.comparison_after);
     const table = el('table', { class: 'diagnose-errors' });
     const head = el('tr');
-    for (const h of ['instant / area', 'peak error before %', 'after %']) head.append(el('th', {}, h));
+    for (const h of ['instant and area', 'peak error before (% of the largest measured peak)', 'after']) head.append(el('th', { scope: 'col' }, h));
     table.append(head);
     for (const [key, v] of b) {
       const row = el('tr');

@@ -88,6 +88,14 @@ test('the Diagnose panel runs in a worker, cancels, and proposes its final model
   const model = await page.evaluate(() => /** @type {any} */ (window).stancelab.viewer.session.session.model());
   assert.ok(model.law.dissipation_s_per_m > 0, JSON.stringify(model));
   assert.ok((await page.locator('#panel-diagnose canvas.diagnose-map').count()) >= 2, 'residual maps before and after');
+  // In plain words: the effect's meaning, parameters with units, areas by name, no raw JSON;
+  // the residual maps at the size of the page's maps.
+  const panelText = (await page.locator('#panel-diagnose .diagnose-results').textContent()) ?? '';
+  assert.match(panelText, /Step 1: damping: the tissue loses energy/);
+  assert.match(panelText, /dissipation [\d.]+ s\/m \((± [\d.]+|no standard error)\)/);
+  assert.doesNotMatch(panelText, /[{}"]/, 'no JSON in the panel');
+  const mapWidth = await page.locator('#panel-diagnose canvas.diagnose-map').first().evaluate((c) => c.getBoundingClientRect().width);
+  assert.ok(mapWidth >= 100, `residual map ${mapWidth} px wide`);
   await page.screenshot({ path: join(OUTPUT_DIR, 'diagnose-panel.png'), fullPage: true });
 
   await checkSoleSection(page, model);
