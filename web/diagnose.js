@@ -19,6 +19,7 @@ import { drawRelief, drawReliefRamp, hasRelief, reliefSummary } from './relief_m
  * @property {object} [model] the current ModelConfig
  * @property {number} [stance] the footprint the page compares (0-based)
  * @property {string} [side] the side the page set (`left`, `right`), if any
+ * @property {{ bytes: Uint8Array, fileName: string }[]} [kinetics] plate and marker files added to the trial
  */
 
 /**
@@ -312,7 +313,7 @@ export function mountDiagnosePanel(container, { getTrialBytes, onModel }) {
       stop();
       status.textContent = `Error: ${event.message}`;
     };
-    w.postMessage({ bytes: input.bytes, fileName: input.fileName, model: input.model, stance: input.stance, side: input.side }, [input.bytes.buffer]);
+    w.postMessage({ bytes: input.bytes, fileName: input.fileName, model: input.model, stance: input.stance, side: input.side, kinetics: input.kinetics }, [input.bytes.buffer]);
   });
 
   /**

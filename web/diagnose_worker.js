@@ -12,14 +12,16 @@ import init, { Trial, diagnoseTrial } from '../pkg/stancelab_wasm.js';
  * @property {string} fileName names the format and the file in messages
  * @property {object | undefined} model the start ModelConfig (undefined: the default)
  * @property {number | undefined} stance the footprint to diagnose (undefined: the first complete one)
+ * @property {{ bytes: Uint8Array, fileName: string }[] | undefined} kinetics plate and marker files added to the trial
  * @property {string | undefined} side `left` or `right` (undefined: as the trial says, else as its footprint reads)
  */
 
 self.onmessage = async (/** @type {MessageEvent<DiagnoseRequest>} */ event) => {
-  const { bytes, fileName, model, stance, side } = event.data;
+  const { bytes, fileName, model, stance, side, kinetics } = event.data;
   try {
     await init();
     const trial = Trial.fromBytes(bytes, fileName, undefined);
+    for (const added of kinetics ?? []) trial.addKinetics(added.bytes, added.fileName);
     const result = diagnoseTrial(
       trial,
       model,

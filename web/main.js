@@ -123,6 +123,12 @@ class Viewer {
       });
     }
     this.wireScale();
+    const addKinetics = element('add-kinetics', HTMLInputElement);
+    addKinetics.addEventListener('change', () => {
+      const file = addKinetics.files?.[0];
+      addKinetics.value = '';
+      if (file !== undefined) void this.addKinetics(file);
+    });
     element('drive', HTMLSelectElement).addEventListener('change', (event) => {
       const session = this.session;
       if (session === null) return;
@@ -159,7 +165,7 @@ class Viewer {
       getTrialBytes: async () => {
         const session = this.session;
         // A copy: a view may transfer it to a worker, which would detach the page's own bytes.
-        return session === null ? null : { bytes: session.bytes.slice(), fileName: session.fileName, model: session.model, stance: session.stanceIndex, side: session.options.side };
+        return session === null ? null : { bytes: session.bytes.slice(), fileName: session.fileName, model: session.model, stance: session.stanceIndex, side: session.options.side, kinetics: (session.options.kinetics ?? []).map((k) => ({ bytes: k.bytes.slice(), fileName: k.fileName })) };
       },
       onModel: (model) => {
         this.modelPanel.show(model);
@@ -176,6 +182,24 @@ class Viewer {
         );
       },
     });
+  }
+
+  /**
+   * Adds a force-plate or marker file to the open trial and reopens it (same stance, drive,
+   * side and model); on an error the trial stays as it was and the error is shown.
+   * @param {File} file
+   */
+  async addKinetics(file) {
+    const session = this.session;
+    if (session === null) return;
+    const bytes = new Uint8Array(await file.arrayBuffer());
+    const kinetics = [...(session.options.kinetics ?? []), { bytes, fileName: file.name }];
+    try {
+      await this.open(session.bytes, session.fileName, { ...session.options, kinetics });
+      byId('load-error').hidden = true;
+    } catch (error) {
+      this.loader.showError(file.name, error);
+    }
   }
 
   /**
@@ -197,6 +221,11 @@ class Viewer {
     this.session = next;
     byId('trial-file').textContent = fileName;
     byId('trial-format').textContent = String(next.info?.format ?? '–');
+    const plates = next.info?.force_plates?.length ?? 0;
+    const markers = next.info?.markers?.count ?? 0;
+    const added = (next.options.kinetics ?? []).map((k) => k.fileName);
+    byId('trial-kinetics').textContent =
+      `${plates} force plate${plates === 1 ? '' : 's'}, ${markers} marker${markers === 1 ? '' : 's'}${added.length > 0 ? ` (added: ${added.join(', ')})` : ''}`;
     byId('trial-side').textContent = next.side;
     byId('trial-drive').textContent = next.drive === 'force_plate' ? 'force plate (load-driven)' : 'pressure total load and centre (load-driven)';
     byId('trial-registration').textContent = next.registration;

@@ -49,6 +49,8 @@ export function instantTitles(methods) {
  * @property {number} [stance] which stance to compare
  * @property {'force_plate' | 'pressure'} [drive] where the loads come from (default: automatic)
  * @property {'left' | 'right'} [side] which foot, overriding the trial and its footprint (default: theirs)
+ * @property {{ bytes: Uint8Array, fileName: string }[]} [kinetics] force-plate and marker files
+ *   (.mot, .sto, .trc, .c3d) added to the pressure file, in order
  * @property {object} [model] a ModelConfig
  */
 
@@ -70,6 +72,7 @@ export class StanceSession {
   static open(bytes, fileName, options = {}) {
     const trial = Trial.fromBytes(bytes, fileName, options.importOptions);
     try {
+      for (const added of options.kinetics ?? []) trial.addKinetics(added.bytes, added.fileName);
       const info = trial.info();
       /** @type {Record<string, unknown>} */
       const sessionOptions = {};
@@ -300,6 +303,7 @@ export class StanceSession {
       bytes: this.bytes,
       fileName: this.fileName,
       importOptions: this.options.importOptions,
+      kinetics: this.options.kinetics ?? [],
       options: {
         stance: this.stanceIndex,
         ...(this.options.drive === undefined ? {} : { drive: this.options.drive }),

@@ -12,6 +12,7 @@ import init, { Simulator, Trial } from '../pkg/stancelab_wasm.js';
  * @property {Uint8Array} bytes the trial file
  * @property {string} fileName
  * @property {Record<string, unknown> | undefined} importOptions
+ * @property {{ bytes: Uint8Array, fileName: string }[]} kinetics plate and marker files to add
  * @property {Record<string, unknown>} options `{ stance, drive }`
  */
 
@@ -34,6 +35,7 @@ self.onmessage = (/** @type {MessageEvent<SimulatorOpen | SimulateRequest>} */ e
       await init();
       const trial = Trial.fromBytes(message.bytes, message.fileName, message.importOptions);
       try {
+        for (const added of message.kinetics ?? []) trial.addKinetics(added.bytes, added.fileName);
         simulator = new Simulator(trial, message.options);
       } finally {
         trial.free();

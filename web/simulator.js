@@ -17,6 +17,7 @@ export class Superseded extends Error {
  * @property {Uint8Array} bytes the trial file (copied to each worker)
  * @property {string} fileName
  * @property {Record<string, unknown> | undefined} importOptions
+ * @property {{ bytes: Uint8Array, fileName: string }[]} kinetics plate and marker files added to the trial
  * @property {Record<string, unknown>} options `{ stance, drive }` as the page's session
  */
 
@@ -36,8 +37,9 @@ export class BackgroundSimulator {
   /** A worker with the trial sent to it (it prepares while the request waits in its queue). */
   spawn() {
     const worker = new Worker(new URL('./simulate_worker.js', import.meta.url), { type: 'module' });
-    const { bytes, fileName, importOptions, options } = this.source;
-    worker.postMessage({ type: 'open', bytes: bytes.slice(), fileName, importOptions, options });
+    const { bytes, fileName, importOptions, kinetics, options } = this.source;
+    const added = kinetics.map((k) => ({ bytes: k.bytes.slice(), fileName: k.fileName }));
+    worker.postMessage({ type: 'open', bytes: bytes.slice(), fileName, importOptions, kinetics: added, options });
     worker.onmessage = (/** @type {MessageEvent<any>} */ event) => {
       const reply = event.data;
       const pending = this.pending;

@@ -6,7 +6,7 @@ import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { test } from 'node:test';
 
-import { OUTPUT_DIR } from './support.mjs';
+import { OUTPUT_DIR, REPO_ROOT } from './support.mjs';
 import { assertStatisticsMatch, openViewer, shownAndModuleStatistics, useBrowser } from './viewer_helpers.mjs';
 
 useBrowser();
@@ -117,6 +117,32 @@ test('a .npy asks for its pitch and rate in a form, then opens', async () => {
   assert.equal(await page.getAttribute('#npy-form', 'hidden'), '');
   assert.equal(await page.getAttribute('#load-error', 'hidden'), '');
   assertStatisticsMatch(await shownAndModuleStatistics(page));
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('a force plate and markers are added to an open pressure trial; a file that cannot be added keeps the trial', async () => {
+  const { page, problems } = await openViewer();
+  await page.selectOption('#example', { index: 1 });
+  await page.click('#open-example');
+  await page.waitForFunction(() => document.getElementById('trial-file')?.textContent === 'FrasP01R.asf', undefined, { timeout: 30_000 });
+  assert.equal(await page.textContent('#trial-kinetics'), '0 force plates, 0 markers');
+  const real = (/** @type {string} */ name) => join(REPO_ROOT, '..', 'shared', 'data', 'real', 'opensim_gait', 'gait2354_subject01', name);
+  await page.setInputFiles('#add-kinetics', real('subject01_walk1_grf.mot'));
+  await page.waitForFunction(() => /added: subject01_walk1_grf\.mot/.test(document.getElementById('trial-kinetics')?.textContent ?? ''), undefined, { timeout: 30_000 });
+  const kinetics = (await page.textContent('#trial-kinetics')) ?? '';
+  assert.match(kinetics, /^[1-9]\d* force plates?, 0 markers \(added: subject01_walk1_grf\.mot\)$/);
+  await page.setInputFiles('#add-kinetics', real('subject01_walk1.trc'));
+  await page.waitForFunction(() => /subject01_walk1\.trc/.test(document.getElementById('trial-kinetics')?.textContent ?? ''), undefined, { timeout: 30_000 });
+  assert.match((await page.textContent('#trial-kinetics')) ?? '', /force plates?, [1-9]\d* markers \(added: subject01_walk1_grf\.mot, subject01_walk1\.trc\)$/);
+  assert.equal(await page.textContent('#trial-file'), 'FrasP01R.asf', 'still the pressure trial');
+
+  // A file that is not a plate or marker file: refused with the module's message, trial kept.
+  const before = await page.textContent('#trial-kinetics');
+  await page.setInputFiles('#add-kinetics', { name: 'broken.mot', mimeType: 'text/plain', buffer: Buffer.from('not a motion file\n') });
+  await page.waitForSelector('#load-error:not([hidden])', { timeout: 30_000 });
+  assert.match((await page.textContent('#load-error')) ?? '', /broken\.mot/);
+  assert.equal(await page.textContent('#trial-kinetics'), before);
   assert.deepEqual(problems, []);
   await page.close();
 });
