@@ -266,3 +266,37 @@ test('a kept personal outline is named, drawn over the dashed generic one, and r
   assert.deepEqual(problems, []);
   await page.close();
 });
+
+test('the same trial diagnosed on a fresh page and after another trial was open gives the same report', async () => {
+  const { page, problems } = await openViewer();
+  const diagnose = async () => {
+    await page.click('#tab-diagnose');
+    const run = page.locator('#panel-diagnose button', { hasText: 'Diagnose' });
+    await run.waitFor({ timeout: 30_000 });
+    await run.click();
+    await page.waitForFunction(
+      () => /^(Named|No missing effect|Nothing named)/.test(document.querySelector('#panel-diagnose .diagnose-status')?.textContent ?? ''),
+      undefined,
+      { timeout: 240_000 },
+    );
+    const text = (await page.locator('#panel-diagnose .diagnose-results').textContent()) ?? '';
+    await page.click('#tab-compare');
+    return text;
+  };
+  const fresh = await diagnose();
+  // Another trial with another model, then the first one again.
+  await page.selectOption('#example', { index: 1 });
+  await page.click('#open-example');
+  await page.waitForFunction(() => document.getElementById('trial-file')?.textContent === 'FrasP01R.asf', undefined, { timeout: 30_000 });
+  const k = Number(await page.inputValue('#model-law-stiffness_pa_per_m'));
+  await page.fill('#model-law-stiffness_pa_per_m', String(3 * k));
+  await page.evaluate(() => /** @type {any} */ (window).stancelab.viewer.modelPanel.settled);
+  await page.selectOption('#example', { index: 0 });
+  await page.click('#open-example');
+  await page.waitForFunction(() => document.getElementById('trial-file')?.textContent === 'synthetic.stlb', undefined, { timeout: 30_000 });
+  const again = await diagnose();
+  assert.ok(fresh.length > 200, fresh);
+  assert.equal(again, fresh);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
