@@ -46,6 +46,16 @@ export function niceMaxKpa(kpa) {
 }
 
 /**
+ * A round end of the difference scale at or above `kpa`: a multiple of 10 up to 100 kPa, of
+ * 50 above (differences of tens of kPa get a scale of tens of kPa).
+ * @param {number} kpa
+ */
+export function niceLimitKpa(kpa) {
+  if (!(kpa > 0) || !Number.isFinite(kpa)) return 10;
+  return kpa <= 100 ? Math.max(10, Math.ceil(kpa / 10) * 10) : Math.ceil(kpa / 50) * 50;
+}
+
+/**
  * @param {{ pressure: HTMLCanvasElement, pressureTicks: HTMLElement, difference: HTMLCanvasElement,
  *   differenceTicks: HTMLElement }} elements
  * @param {number} maxKpa top of the pressure scale

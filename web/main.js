@@ -5,7 +5,7 @@
 import init, * as wasm from '../pkg/stancelab_wasm.js';
 import { Charts } from './charts.js';
 import { canvasPng, download, seriesCsv, stem } from './export.js';
-import { drawLegend, niceMaxKpa } from './legend.js';
+import { drawLegend, niceLimitKpa, niceMaxKpa } from './legend.js';
 import { EXAMPLES, Loader } from './loader.js';
 import { MapsView } from './maps.js';
 import { ModelPanel } from './model_panel.js';
@@ -355,7 +355,9 @@ class Viewer {
     const lockedTop = element('scale-lock', HTMLInputElement).checked ? typed(top) : null;
     const lockedDiff = element('difference-lock', HTMLInputElement).checked ? typed(diff) : null;
     this.maps.maxKpa = lockedTop ?? niceMaxKpa(session.maxKpa);
-    this.maps.differenceLimitKpa = lockedDiff ?? niceMaxKpa(session.maxAbsDifferenceKpa);
+    // The difference scale ends at 99 % of the differences (rounded up), not at the largest,
+    // so that typical errors of tens of kPa show; larger ones are drawn at full colour.
+    this.maps.differenceLimitKpa = lockedDiff ?? niceLimitKpa(session.typicalAbsDifferenceKpa);
     if (lockedTop === null) top.value = String(this.maps.maxKpa);
     if (lockedDiff === null) diff.value = String(this.maps.differenceLimitKpa);
     drawLegend(

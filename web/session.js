@@ -142,6 +142,8 @@ export class StanceSession {
     this.modelName = '';
     this.maxKpa = 0;
     this.maxAbsDifferenceKpa = 0;
+    /** 99th percentile of |simulated - measured| over the stance's loaded cells, kPa: the difference scale's automatic end */
+    this.typicalAbsDifferenceKpa = 0;
     this.measuredCopCells = new Float64Array(0);
     this.simulatedCopCells = new Float64Array(0);
     /** @type {import('./charts.js').StanceSeries} */
@@ -170,6 +172,7 @@ export class StanceSession {
     this.modelName = s.modelName;
     this.maxKpa = s.maxKpa();
     this.maxAbsDifferenceKpa = s.maxAbsDifferenceKpa();
+    this.typicalAbsDifferenceKpa = typicalAbsDifference(s, this.first, this.frameCount, this.rows * this.cols);
     const cop = (/** @type {string} */ which) => {
       const x = stanceSeries('cop_x_m', which);
       const y = stanceSeries('cop_y_m', which);
@@ -352,6 +355,27 @@ export class StanceSession {
     this.simulator = null;
     this.session.free();
   }
+}
+
+/**
+ * The 99th percentile of |simulated - measured| over the cells of the stance's frames where
+ * either map is loaded, kPa: the end of the difference scale that a few extreme cells do not
+ * set (they are drawn at full colour).
+ * @param {Session} session
+ * @param {number} first
+ * @param {number} frames
+ * @param {number} cells
+ */
+export function typicalAbsDifference(session, first, frames, cells) {
+  /** @type {number[]} */
+  const magnitudes = [];
+  for (let k = 0; k < frames; k += 1) {
+    const d = session.differenceFrameView(first + k);
+    for (let i = 0; i < cells; i += 1) if (d[i] !== 0) magnitudes.push(Math.abs(d[i]));
+  }
+  if (magnitudes.length === 0) return 0;
+  magnitudes.sort((a, b) => a - b);
+  return magnitudes[Math.floor(0.99 * (magnitudes.length - 1))];
 }
 
 /**

@@ -55,6 +55,16 @@ test('each map shows the module value of a cell in that cell, on the scales of t
       moduleMax: session.session.maxKpa(),
       differenceLimit: viewer.maps.differenceLimitKpa,
       moduleMaxDifference: session.session.maxAbsDifferenceKpa(),
+      typicalDifference: (() => {
+        // 99th percentile of |difference| over the stance's cells where either map is loaded.
+        const all = [];
+        for (let k = 0; k < session.frameCount; k += 1) {
+          const d = session.session.differenceFrameView(session.first + k);
+          for (const v of d) if (v !== 0) all.push(Math.abs(v));
+        }
+        all.sort((a, b) => a - b);
+        return all[Math.floor(0.99 * (all.length - 1))];
+      })(),
       measuredPeak: { shown: pixel('map-measured', peak), expected: colour(PRESSURE_TABLE, Math.min(top, Math.floor((measured[peak] * top) / maxKpa + 0.5))) },
       simulatedAtPeak: {
         shown: pixel('map-simulated', peak),
@@ -66,11 +76,14 @@ test('each map shows the module value of a cell in that cell, on the scales of t
   });
   // The shared scale covers every frame of both maps, rounded up to 50 kPa.
   assert.ok(result.maxKpa >= result.moduleMax && result.maxKpa < result.moduleMax + 50, JSON.stringify(result));
-  // The difference scale is symmetric and covers the largest |simulated - measured|.
+  // The difference scale is symmetric and ends at 99 % of the differences, rounded up to 10 kPa
+  // (50 above 100 kPa): typical errors show, the few larger ones are drawn at full colour.
+  const step = result.typicalDifference <= 100 ? 10 : 50;
   assert.ok(
-    result.differenceLimit >= result.moduleMaxDifference && result.differenceLimit < result.moduleMaxDifference + 50,
+    result.differenceLimit >= result.typicalDifference && result.differenceLimit < result.typicalDifference + step + 1e-9,
     JSON.stringify(result),
   );
+  assert.ok(result.differenceLimit <= result.moduleMaxDifference + step, JSON.stringify(result));
   assert.deepEqual(result.measuredPeak.shown, result.measuredPeak.expected);
   assert.deepEqual(result.simulatedAtPeak.shown, result.simulatedAtPeak.expected);
   assert.deepEqual(result.differenceAtPeak.shown, result.differenceAtPeak.expected);
