@@ -95,6 +95,35 @@ export function drawHeatMap(ctx, values, rows, cols) {
 }
 
 /**
+ * Paints a vertical viridis ramp, the top colour at the top.
+ * @param {HTMLCanvasElement} canvas
+ */
+function paintRamp(canvas) {
+  const ctx = canvas.getContext('2d');
+  if (ctx === null) return;
+  for (let y = 0; y < canvas.height; y += 1) {
+    const k = Math.min(TABLE_SIZE - 1, Math.floor(((canvas.height - 1 - y) / Math.max(1, canvas.height - 1)) * (TABLE_SIZE - 1)));
+    ctx.fillStyle = `rgb(${VIRIDIS[k * 3]},${VIRIDIS[k * 3 + 1]},${VIRIDIS[k * 3 + 2]})`;
+    ctx.fillRect(0, y, canvas.width, 1);
+  }
+}
+
+/**
+ * Tick labels of a ramp, top to bottom.
+ * @param {HTMLElement} box
+ * @param {string[]} labels
+ */
+function ticks(box, labels) {
+  box.replaceChildren(
+    ...labels.map((text) => {
+      const span = document.createElement('span');
+      span.textContent = text;
+      return span;
+    }),
+  );
+}
+
+/**
  * Mounts the Ankle view in `container`.
  * @param {HTMLElement} container
  * @param {AnkleWasm} wasm the initialised wasm package module
@@ -115,12 +144,38 @@ export function mountAnkleView(container, wasm, settings = {}) {
         <label>Stance point <input data-role="scrub" type="range" min="0" max="${points - 1}" value="${Math.round(0.78 * (points - 1))}"></label>
         <output data-role="readout"></output>
       </div>
-      <canvas data-role="talus" width="${size}" height="${size}" aria-label="talar pressure, anterior up, medial right"></canvas>
+      <figure class="ankle-plan">
+        <div class="ankle-plan-row">
+          <div class="ankle-axes">
+            <span class="axis-label">anterior ↑</span>
+            <canvas data-role="talus" width="${size}" height="${size}" aria-label="talar pressure, anterior up, medial right"></canvas>
+            <span class="axis-label">medial →</span>
+          </div>
+          <div class="ankle-scale">
+            <canvas data-role="talus-ramp" width="16" height="200" aria-label="talar pressure colour scale"></canvas>
+            <div class="ticks" data-role="talus-ticks"></div>
+          </div>
+        </div>
+        <figcaption>Talar dome seen from above, anterior up, medial to the right; grey: not in contact. One colour scale for every stance point and both models.</figcaption>
+      </figure>
       <div data-role="areas"></div>
       <div class="ankle-sensitivity">
         <button data-role="run">Sensitivity 20 x 20</button> <progress data-role="progress" value="0" max="1"></progress>
         <output data-role="sens"></output>
-        <canvas data-role="heat" width="300" height="300" aria-label="peak pressure over threshold (up) and ligament modulus (right)"></canvas>
+        <figure>
+          <div class="ankle-plan-row">
+            <div class="ankle-axes">
+              <span class="axis-label" data-role="heat-y">cartilage threshold (mm) ↑</span>
+              <canvas data-role="heat" width="300" height="300" aria-label="peak pressure over threshold (up) and ligament modulus (right)"></canvas>
+              <span class="axis-label" data-role="heat-x">ligament modulus (MPa) →</span>
+            </div>
+            <div class="ankle-scale">
+              <canvas data-role="heat-ramp" width="16" height="200" aria-label="peak pressure colour scale"></canvas>
+              <div class="ticks" data-role="heat-ticks"></div>
+            </div>
+          </div>
+          <figcaption data-role="heat-caption">Peak pressure over the grid of cartilage thresholds and ligament moduli (paper Fig. 7): run it to see.</figcaption>
+        </figure>
       </div>
     </section>`;
   const $ = (/** @type {string} */ role) => /** @type {HTMLElement} */ (container.querySelector(`[data-role="${role}"]`));
@@ -133,6 +188,9 @@ export function mountAnkleView(container, wasm, settings = {}) {
   /** @type {Record<string, { peak_pressure_pa: number, contact_area_m2: number, talus_displacement_m: number[] }[]>} */
   const summaries = { edem: JSON.parse(stance.summariesJson('edem')), dem: JSON.parse(stance.summariesJson('dem')) };
   const maxPa = Math.max(...summaries.edem.map((p) => p.peak_pressure_pa), ...summaries.dem.map((p) => p.peak_pressure_pa));
+
+  paintRamp(/** @type {HTMLCanvasElement} */ ($('talus-ramp')));
+  ticks($('talus-ticks'), [`${(maxPa / 1e6).toFixed(2)} MPa`, `${(maxPa / 2e6).toFixed(2)} MPa`, '0 MPa']);
 
   const redraw = () => {
     const model = modelSelect.value;
@@ -176,6 +234,15 @@ export function mountAnkleView(container, wasm, settings = {}) {
       } else if (m.type === 'done') {
         const s = JSON.parse(m.json);
         drawHeatMap(heat, s.peak_pressure_pa, s.thresholds_m.length, s.moduli_pa.length);
+        const lo = Math.min(...s.peak_pressure_pa) / 1e6;
+        const hi = Math.max(...s.peak_pressure_pa) / 1e6;
+        paintRamp(/** @type {HTMLCanvasElement} */ ($('heat-ramp')));
+        ticks($('heat-ticks'), [`${hi.toFixed(2)} MPa`, `${lo.toFixed(2)} MPa`]);
+        const mm = (/** @type {number} */ m) => (m * 1e3).toFixed(1);
+        const mpa = (/** @type {number} */ pa) => (pa / 1e6).toFixed(0);
+        $('heat-y').textContent = `cartilage threshold ${mm(Math.min(...s.thresholds_m))}-${mm(Math.max(...s.thresholds_m))} mm ↑`;
+        $('heat-x').textContent = `ligament modulus ${mpa(Math.min(...s.moduli_pa))}-${mpa(Math.max(...s.moduli_pa))} MPa →`;
+        $('heat-caption').textContent = `Peak pressure over the grid of cartilage thresholds (up) and ligament moduli (right), paper Fig. 7: ${lo.toFixed(2)} to ${hi.toFixed(2)} MPa.`;
         sensOut.textContent = `peak change: ${s.threshold_change_percent.toFixed(1)} % over threshold 2.5-4.5 mm, ${s.modulus_change_percent.toFixed(1)} % over ligaments 200-350 MPa (paper: 30 %, -3 %)`;
         runButton.disabled = false;
         w.terminate();

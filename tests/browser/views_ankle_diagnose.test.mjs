@@ -38,6 +38,19 @@ test('the Ankle tab shows the talar pressure of the default stance', async () =>
   });
   assert.equal(peak.toFixed(2), expected.toFixed(2));
   assert.ok((await page.locator('#panel-ankle .uplot').count()) >= 1, 'EDEM/DEM contact-area chart');
+  // The plan view has its orientation and its colour scale: the top tick is the largest peak
+  // over the stance of either model (the module's summaries).
+  const scale = await page.evaluate(() => {
+    const wasm = /** @type {any} */ (window).stancelab.wasm;
+    const stance = new wasm.AnkleStance('{}');
+    const peaks = ['edem', 'dem'].flatMap((m) => JSON.parse(stance.summariesJson(m)).map((/** @type {any} */ p) => p.peak_pressure_pa));
+    stance.free();
+    const ticks = [...document.querySelectorAll('#panel-ankle [data-role="talus-ticks"] span')].map((t) => t.textContent);
+    const labels = [...document.querySelectorAll('#panel-ankle .ankle-plan .axis-label')].map((t) => t.textContent);
+    return { maxMpa: Math.max(...peaks) / 1e6, ticks, labels };
+  });
+  assert.deepEqual(scale.ticks, [`${scale.maxMpa.toFixed(2)} MPa`, `${(scale.maxMpa / 2).toFixed(2)} MPa`, '0 MPa']);
+  assert.deepEqual(scale.labels, ['anterior ↑', 'medial →']);
   await page.screenshot({ path: join(OUTPUT_DIR, 'ankle-view.png'), fullPage: true });
   assert.deepEqual(problems, []);
   await page.close();
