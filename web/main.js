@@ -7,9 +7,13 @@ import { Charts } from './charts.js';
 import { canvasPng, download, seriesCsv, stem } from './export.js';
 import { drawLegend, niceLimitKpa, niceMaxKpa } from './legend.js';
 import { EXAMPLES, Loader } from './loader.js';
-import { MapsView } from './maps.js';
+import { MapsView, SingleMap } from './maps.js';
 import { ModelPanel } from './model_panel.js';
 import { StanceSession } from './session.js';
+import { Superseded } from './simulator.js';
+
+/** Resolves in a later task, so that the browser can paint and handle input in between. */
+const nextTask = () => new Promise((resolve) => setTimeout(resolve, 0));
 import { showRegionTable, showStatistics, statisticsCsv } from './stats_table.js';
 import { setUpTabs } from './tabs.js';
 import { Timeline } from './timeline.js';
@@ -123,6 +127,16 @@ class Viewer {
       });
     }
     this.wireScale();
+    /** @type {StanceSession | null} a second trial whose measured map is drawn beside, on the same scale */
+    this.second = null;
+    this.secondMap = new SingleMap(canvas('map-second'));
+    const secondFile = element('second-file', HTMLInputElement);
+    secondFile.addEventListener('change', () => {
+      const file = secondFile.files?.[0];
+      secondFile.value = '';
+      if (file !== undefined) void file.arrayBuffer().then((b) => this.openSecond(new Uint8Array(b), file.name));
+    });
+    element('second-close', HTMLButtonElement).addEventListener('click', () => this.closeSecond());
     const addKinetics = element('add-kinetics', HTMLInputElement);
     addKinetics.addEventListener('change', () => {
       const file = addKinetics.files?.[0];
@@ -182,6 +196,50 @@ class Viewer {
         );
       },
     });
+  }
+
+  /**
+   * Opens a second trial beside the first: its measured map at the same percentage of stance
+   * (or its peak picture), on the same pressure scale. On an error the page shows why and
+   * keeps what it had.
+   * @param {Uint8Array} bytes
+   * @param {string} fileName
+   */
+  openSecond(bytes, fileName) {
+    try {
+      const next = StanceSession.open(bytes, fileName, {});
+      this.second?.free();
+      this.second = next;
+      const cellPx = Math.max(2, MAP_LONG_SIDE_PX / Math.max(next.rows, next.cols));
+      this.secondMap.setGrid({ rows: next.rows, cols: next.cols, anteriorCells: next.anteriorCells() }, cellPx);
+      element('second-figure', HTMLElement).hidden = false;
+      element('second-close', HTMLButtonElement).hidden = false;
+      byId('load-error').hidden = true;
+      this.showScale();
+    } catch (error) {
+      this.loader.showError(fileName, error);
+    }
+  }
+
+  closeSecond() {
+    this.second?.free();
+    this.second = null;
+    element('second-figure', HTMLElement).hidden = true;
+    element('second-close', HTMLButtonElement).hidden = true;
+    this.showScale();
+  }
+
+  /** Draws the second trial's measured map at the first's percentage of stance. */
+  drawSecond() {
+    const second = this.second;
+    const session = this.session;
+    if (second === null || session === null) return;
+    const fraction = session.frameCount > 1 ? this.frame / (session.frameCount - 1) : 0;
+    const k = Math.round(fraction * (second.frameCount - 1));
+    const values = this.mapView === 'peak' ? second.peakFrame().measured : second.frame(k).measured;
+    this.secondMap.draw(values, 1, this.maps.maxKpa, this.maps.thresholdKpa);
+    const when = this.mapView === 'peak' ? 'each cell’s peak over the stance' : `stance frame ${k} (${(100 * fraction).toFixed(0)} %)`;
+    byId('second-caption').textContent = `${second.fileName}, ${second.side} foot, measured: ${when}`;
   }
 
   /**
@@ -275,7 +333,12 @@ class Viewer {
     const start = performance.now();
     const { workerMs, adoptMs } = await session.setModelInBackground(model);
     const adopted = performance.now();
-    this.showResults();
+    // Tables and charts, then the maps, each in a task of its own: no single long task.
+    await nextTask();
+    if (this.session !== session) throw new Superseded();
+    this.showResults(true);
+    await nextTask();
+    if (this.session !== session) throw new Superseded();
     this.redraw();
     const end = performance.now();
     this.lastApplyMs = { simulateAndCompare: adopted - start, redraw: end - adopted, total: end - start, workerMs, adoptMs };
@@ -354,7 +417,8 @@ class Viewer {
     };
     const lockedTop = element('scale-lock', HTMLInputElement).checked ? typed(top) : null;
     const lockedDiff = element('difference-lock', HTMLInputElement).checked ? typed(diff) : null;
-    this.maps.maxKpa = lockedTop ?? niceMaxKpa(session.maxKpa);
+    // With a second trial beside, the automatic scale covers both.
+    this.maps.maxKpa = lockedTop ?? niceMaxKpa(Math.max(session.maxKpa, this.second?.maxKpa ?? 0));
     // The difference scale ends at 99 % of the differences (rounded up), not at the largest,
     // so that typical errors of tens of kPa show; larger ones are drawn at full colour.
     this.maps.differenceLimitKpa = lockedDiff ?? niceLimitKpa(session.typicalAbsDifferenceKpa);
@@ -373,8 +437,12 @@ class Viewer {
     this.redraw();
   }
 
-  /** Scale, legend, statistics and charts of the current results. */
-  showResults() {
+  /**
+   * Scale, legend, statistics and charts of the current results; with `chartsLater`, the
+   * charts in a later task (the background path keeps its tasks short).
+   * @param {boolean} [chartsLater]
+   */
+  showResults(chartsLater = false) {
     const session = this.session;
     if (session === null) return;
     this.showScale();
@@ -386,8 +454,13 @@ class Viewer {
       { first: session.first, drive: session.drive },
     );
     showRegionTable(element('regions-table', HTMLTableElement), session.statistics);
-    this.charts.setSeries(session.series);
-    this.charts.setFrame(this.frame);
+    const charts = () => {
+      if (this.session !== session) return;
+      this.charts.setSeries(session.series);
+      this.charts.setFrame(this.frame);
+    };
+    if (chartsLater) setTimeout(charts, 0);
+    else charts();
   }
 
   showRegions() {
@@ -406,6 +479,7 @@ class Viewer {
     if (session === null) return;
     this.frame = frame;
     this.maps.draw(this.mapFrame(session, frame));
+    this.drawSecond();
     this.charts.setFrame(frame);
   }
 

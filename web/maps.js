@@ -152,6 +152,41 @@ class MapPanel {
   }
 }
 
+/**
+ * One measured map of another trial, drawn beside the three on the same pressure scale and in
+ * the same orientation (toes up), with its own grid.
+ */
+export class SingleMap {
+  /** @param {HTMLCanvasElement} canvas */
+  constructor(canvas) {
+    this.canvas = canvas;
+    /** @type {MapPanel | null} */
+    this.panel = null;
+    this.matrix = new DOMMatrix();
+  }
+
+  /** @param {GridGeometry} grid @param {number} cellPx */
+  setGrid(grid, cellPx) {
+    const { matrix, width, height } = gridTransform(grid, cellPx);
+    this.matrix = matrix;
+    this.canvas.width = width;
+    this.canvas.height = height;
+    this.panel = new MapPanel(this.canvas, grid.rows, grid.cols);
+  }
+
+  /**
+   * @param {ArrayLike<number>} values rows x cols
+   * @param {number} kpaPerUnit
+   * @param {number} maxKpa the shared scale's top
+   * @param {number} thresholdKpa the display threshold
+   */
+  draw(values, kpaPerUnit, maxKpa, thresholdKpa) {
+    if (this.panel === null) return;
+    fillPressurePixels(this.panel.pixels, values, kpaPerUnit, maxKpa, PRESSURE_TABLE, thresholdKpa);
+    this.panel.paint(this.matrix);
+  }
+}
+
 /** The three maps, their overlays and the hover readout's hit test. */
 export class MapsView {
   /**

@@ -3,7 +3,7 @@
 // cells, chart series). Maps are read per frame as views over wasm memory and never kept.
 
 import { Session, Trial } from '../pkg/stancelab_wasm.js';
-import { BackgroundSimulator } from './simulator.js';
+import { BackgroundSimulator, Superseded } from './simulator.js';
 
 /** What the instants stand for (seed 000), before saying how they were found. */
 export const INSTANT_TITLES = /** @type {Record<string, string>} */ ({
@@ -135,6 +135,8 @@ export class StanceSession {
     this.statistics = null;
     /** @type {{ measured: Float32Array, simulated: Float32Array } | null} */
     this.peaks = null;
+    /** Set by `free()`: a background change still on its way is dropped. */
+    this.closed = false;
     /** @type {BackgroundSimulator | null} the worker that simulates model changes, once one is made */
     this.simulator = null;
     /** @type {any} the full ModelConfig in use */
@@ -317,8 +319,14 @@ export class StanceSession {
     const start = performance.now();
     this.session.adoptSimulation(model, framesPa);
     this.options = { ...this.options, model };
+    let adoptMs = performance.now() - start;
+    // Re-reading the results in a task of its own keeps each task short.
+    await new Promise((resolve) => setTimeout(resolve, 0));
+    if (this.closed) throw new Superseded();
+    const reread = performance.now();
     this.refresh();
-    return { workerMs: ms, adoptMs: performance.now() - start };
+    adoptMs += performance.now() - reread;
+    return { workerMs: ms, adoptMs };
   }
 
   /** Drops a background simulation in progress (the previous model stays). */
@@ -351,6 +359,7 @@ export class StanceSession {
   }
 
   free() {
+    this.closed = true;
     this.simulator?.dispose();
     this.simulator = null;
     this.session.free();
@@ -367,15 +376,21 @@ export class StanceSession {
  * @param {number} cells
  */
 export function typicalAbsDifference(session, first, frames, cells) {
-  /** @type {number[]} */
-  const magnitudes = [];
+  // A typed array and its numeric sort: a few ms for a stance of 60 frames x 3000 cells.
+  const magnitudes = new Float32Array(frames * cells);
+  let n = 0;
   for (let k = 0; k < frames; k += 1) {
     const d = session.differenceFrameView(first + k);
-    for (let i = 0; i < cells; i += 1) if (d[i] !== 0) magnitudes.push(Math.abs(d[i]));
+    for (let i = 0; i < cells; i += 1) {
+      if (d[i] !== 0) {
+        magnitudes[n] = Math.abs(d[i]);
+        n += 1;
+      }
+    }
   }
-  if (magnitudes.length === 0) return 0;
-  magnitudes.sort((a, b) => a - b);
-  return magnitudes[Math.floor(0.99 * (magnitudes.length - 1))];
+  if (n === 0) return 0;
+  const loaded = magnitudes.subarray(0, n).sort();
+  return loaded[Math.floor(0.99 * (n - 1))];
 }
 
 /**

@@ -311,3 +311,50 @@ test('the whole-stance peak picture, the regions table and the region and CoP-sp
   assert.deepEqual(problems, []);
   await page.close();
 });
+
+test('a second trial is drawn beside the first at the same percentage of stance and on one scale', async () => {
+  const { page, problems } = await openViewer();
+  await page.setInputFiles('#second-file', new URL('../../examples/tekscan/FrasP01R.asf', import.meta.url).pathname);
+  await page.waitForSelector('#second-figure:not([hidden])', { timeout: 30_000 });
+  assert.match((await page.textContent('#second-caption')) ?? '', /^FrasP01R\.asf, right foot, measured: stance frame \d+ \(\d+ %\)$/);
+  const result = await page.evaluate(async () => {
+    const served = '/web/maps.js';
+    /** @type {typeof import('../../web/maps.js')} */
+    const { PRESSURE_TABLE } = await import(served);
+    const viewer = /** @type {any} */ (window).stancelab.viewer;
+    const first = viewer.session;
+    const second = viewer.second;
+    const fraction = viewer.frame / (first.frameCount - 1);
+    const k = Math.round(fraction * (second.frameCount - 1));
+    const values = second.frame(k).measured.slice();
+    let peak = 0;
+    for (let i = 1; i < values.length; i += 1) if (values[i] > values[peak]) peak = i;
+    const centre = viewer.secondMap.matrix.transformPoint({ x: (peak % second.cols) + 0.5, y: Math.floor(peak / second.cols) + 0.5 });
+    const canvas = /** @type {HTMLCanvasElement} */ (document.getElementById('map-second'));
+    const copy = document.createElement('canvas');
+    copy.width = canvas.width;
+    copy.height = canvas.height;
+    const context = copy.getContext('2d', { willReadFrequently: true });
+    context?.drawImage(canvas, 0, 0);
+    const shown = [...(context?.getImageData(Math.floor(centre.x), Math.floor(centre.y), 1, 1).data ?? [])];
+    const top = PRESSURE_TABLE.length - 1;
+    const entry = Math.min(top, Math.floor((values[peak] * top) / viewer.maps.maxKpa + 0.5));
+    return {
+      shown,
+      expected: [...new Uint8Array(PRESSURE_TABLE.buffer, entry * 4, 4)],
+      maxKpa: viewer.maps.maxKpa,
+      firstMax: first.maxKpa,
+      secondMax: second.maxKpa,
+    };
+  });
+  // One scale that covers both trials, rounded up to 50 kPa.
+  const both = Math.max(result.firstMax, result.secondMax);
+  assert.ok(result.maxKpa >= both && result.maxKpa < both + 50, JSON.stringify(result));
+  assert.deepEqual(result.shown, result.expected, 'the second map shows its peak cell on the shared scale');
+  await page.selectOption('#map-view', 'peak');
+  assert.match((await page.textContent('#second-caption')) ?? '', /each cell’s peak over the stance$/);
+  await page.click('#second-close');
+  assert.equal(await page.isHidden('#second-figure'), true);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
