@@ -118,6 +118,39 @@ export function aboveThresholdPath(values, kpaPerUnit, thresholdKpa, rows, cols,
   return any ? outlinePath({ labels, names: ['above'] }, rows, cols) : null;
 }
 
+/**
+ * The centre (mean cell position, cells) of each labelled region, with its name.
+ * @param {RegionScheme} scheme
+ * @param {number} rows
+ * @param {number} cols
+ * @returns {{ name: string, x: number, y: number }[]}
+ */
+export function regionCentres(scheme, rows, cols) {
+  const sums = scheme.names.map(() => ({ x: 0, y: 0, n: 0 }));
+  for (let r = 0; r < rows; r += 1) {
+    for (let c = 0; c < cols; c += 1) {
+      const label = scheme.labels[r * cols + c];
+      const sum = label > 0 ? sums[label - 1] : undefined;
+      if (sum === undefined) continue;
+      sum.x += c + 0.5;
+      sum.y += r + 0.5;
+      sum.n += 1;
+    }
+  }
+  return sums.flatMap((sum, i) => (sum.n > 0 ? [{ name: regionWords(scheme.names[i]), x: sum.x / sum.n, y: sum.y / sum.n }] : []));
+}
+
+/**
+ * A region's name as people write it: `mth1` -> `MTH 1`, `medial_heel` -> `medial heel`,
+ * `midfoot_fine` -> `midfoot`.
+ * @param {string} name
+ */
+export function regionWords(name) {
+  const mth = /^mth(\d)$/.exec(name);
+  if (mth !== null) return `MTH ${mth[1]}`;
+  return name.replace(/_fine$/, '').replaceAll('_', ' ');
+}
+
 /** Screen direction of each arrow key, canvas pixels (y down). @type {Record<string, [number, number]>} */
 const ARROW_STEPS = { ArrowUp: [0, -1], ArrowDown: [0, 1], ArrowLeft: [-1, 0], ArrowRight: [1, 0] };
 
@@ -214,6 +247,8 @@ export class MapsView {
     this.aboveLabels = new Uint8Array(0);
     /** @type {Path2D | null} */
     this.outline = null;
+    /** @type {{ name: string, x: number, y: number }[]} each region's name at its centre, cells */
+    this.regionLabels = [];
     this.showPeaks = true;
     this.showCop = true;
     /** Cells of the last drawn peaks (measured, simulated), -1 when none. */
@@ -271,6 +306,7 @@ export class MapsView {
   setRegions(scheme) {
     const { grid } = this;
     this.outline = scheme === null || grid === null ? null : outlinePath(scheme, grid.rows, grid.cols);
+    this.regionLabels = scheme === null || grid === null ? [] : regionCentres(scheme, grid.rows, grid.cols);
   }
 
   /**
@@ -318,6 +354,7 @@ export class MapsView {
       context.strokeStyle = 'rgba(0, 0, 0, 0.9)';
       context.stroke(this.outline);
     }
+    if (this.outline !== null && this.regionLabels.length > 0) this.drawRegionLabels(context);
     if (this.showCop && cop !== null && cop.length >= 2) {
       const last = Math.min(frame, cop.length / 2 - 1);
       context.beginPath();
@@ -354,6 +391,28 @@ export class MapsView {
       context.strokeStyle = '#000000';
       context.stroke();
     }
+  }
+
+  /**
+   * Each region's name at its centre, upright whatever the maps' turn (drawn in screen pixels).
+   * @param {CanvasRenderingContext2D} context under the grid transform
+   */
+  drawRegionLabels(context) {
+    context.save();
+    const matrix = context.getTransform();
+    context.setTransform(1, 0, 0, 1, 0, 0);
+    context.font = '11px sans-serif';
+    context.textAlign = 'center';
+    context.textBaseline = 'middle';
+    context.lineWidth = 3;
+    context.strokeStyle = 'rgba(255, 255, 255, 0.9)';
+    context.fillStyle = '#000000';
+    for (const label of this.regionLabels) {
+      const p = matrix.transformPoint({ x: label.x, y: label.y });
+      context.strokeText(label.name, p.x, p.y);
+      context.fillText(label.name, p.x, p.y);
+    }
+    context.restore();
   }
 
   /**

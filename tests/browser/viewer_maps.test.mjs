@@ -358,3 +358,26 @@ test('a second trial is drawn beside the first at the same percentage of stance 
   assert.deepEqual(problems, []);
   await page.close();
 });
+
+test('the region outlines carry their names at the regions’ centres', async () => {
+  const { page, problems } = await openViewer();
+  const labels = await page.evaluate(() => /** @type {any} */ (window).stancelab.viewer.maps.regionLabels.map((/** @type {any} */ l) => l.name));
+  assert.deepEqual(labels, ['hindfoot', 'midfoot', 'forefoot']);
+  await page.selectOption('#regions', 'fine');
+  const fine = await page.evaluate(() => /** @type {any} */ (window).stancelab.viewer.maps.regionLabels.map((/** @type {any} */ l) => l.name));
+  assert.deepEqual(fine, ['medial heel', 'lateral heel', 'midfoot', 'MTH 1', 'MTH 2', 'MTH 3', 'MTH 4', 'MTH 5', 'hallux', 'lesser toes']);
+  // The forefoot's name sits above the hindfoot's on screen (toes up).
+  const y = await page.evaluate(() => {
+    const maps = /** @type {any} */ (window).stancelab.viewer.maps;
+    const viewer = /** @type {any} */ (window).stancelab.viewer;
+    viewer.maps.setRegions(viewer.session.regions.subarea);
+    const at = (/** @type {string} */ name) => {
+      const l = maps.regionLabels.find((/** @type {any} */ r) => r.name === name);
+      return maps.matrix.transformPoint({ x: l.x, y: l.y }).y;
+    };
+    return { forefoot: at('forefoot'), hindfoot: at('hindfoot') };
+  });
+  assert.ok(y.forefoot < y.hindfoot, JSON.stringify(y));
+  assert.deepEqual(problems, []);
+  await page.close();
+});
