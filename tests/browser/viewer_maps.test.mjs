@@ -187,8 +187,27 @@ test('drawPressureMap paints each cell of a rows x cols map in its place', async
   await page.close();
 });
 
+/**
+ * Installs `window.readPixels(canvas, x, y, w, h)`: RGBA bytes read back from a copy of the
+ * canvas made for reading (the page's own canvases are not, and repeated reads of them warn).
+ * @param {import('playwright-core').Page} page
+ */
+function installReadPixels(page) {
+  return page.evaluate(() => {
+    /** @type {any} */ (window).readPixels = (/** @type {HTMLCanvasElement} */ canvas, /** @type {number} */ x, /** @type {number} */ y, /** @type {number} */ w, /** @type {number} */ h) => {
+      const copy = document.createElement('canvas');
+      copy.width = canvas.width;
+      copy.height = canvas.height;
+      const context = copy.getContext('2d', { willReadFrequently: true });
+      context?.drawImage(canvas, 0, 0);
+      return context?.getImageData(x, y, w, h).data ?? new Uint8ClampedArray();
+    };
+  });
+}
+
 test('the scales can be typed and locked, low cells hidden, cells above a clinical threshold outlined, and the sides named', async () => {
   const { page, problems } = await openViewer();
+  await installReadPixels(page);
   await page.selectOption('#regions', 'none');
   await page.uncheck('#show-peaks');
   await page.uncheck('#show-cop');
@@ -196,13 +215,7 @@ test('the scales can be typed and locked, low cells hidden, cells above a clinic
     page.evaluate(() => {
       const viewer = /** @type {any} */ (window).stancelab.viewer;
       const canvas = /** @type {HTMLCanvasElement} */ (document.getElementById('map-measured'));
-      // Read back from a copy made for reading (the page's own canvas is not).
-      const copy = document.createElement('canvas');
-      copy.width = canvas.width;
-      copy.height = canvas.height;
-      const context = copy.getContext('2d', { willReadFrequently: true });
-      context?.drawImage(canvas, 0, 0);
-      const data = context?.getImageData(0, 0, canvas.width, canvas.height).data ?? new Uint8ClampedArray();
+      const data = /** @type {any} */ (window).readPixels(canvas, 0, 0, canvas.width, canvas.height);
       let [opaque, orange] = [0, 0];
       for (let i = 0; i < data.length; i += 4) {
         opaque += data[i + 3] === 255 ? 1 : 0;
@@ -314,6 +327,7 @@ test('the whole-stance peak picture, the regions table and the region and CoP-sp
 
 test('a second trial is drawn beside the first at the same percentage of stance and on one scale', async () => {
   const { page, problems } = await openViewer();
+  await installReadPixels(page);
   await page.setInputFiles('#second-file', new URL('../../examples/tekscan/FrasP01R.asf', import.meta.url).pathname);
   await page.waitForSelector('#second-figure:not([hidden])', { timeout: 30_000 });
   assert.match((await page.textContent('#second-caption')) ?? '', /^FrasP01R\.asf, right foot, measured: stance frame \d+ \(\d+ %\)$/);
@@ -331,12 +345,7 @@ test('a second trial is drawn beside the first at the same percentage of stance 
     for (let i = 1; i < values.length; i += 1) if (values[i] > values[peak]) peak = i;
     const centre = viewer.secondMap.matrix.transformPoint({ x: (peak % second.cols) + 0.5, y: Math.floor(peak / second.cols) + 0.5 });
     const canvas = /** @type {HTMLCanvasElement} */ (document.getElementById('map-second'));
-    const copy = document.createElement('canvas');
-    copy.width = canvas.width;
-    copy.height = canvas.height;
-    const context = copy.getContext('2d', { willReadFrequently: true });
-    context?.drawImage(canvas, 0, 0);
-    const shown = [...(context?.getImageData(Math.floor(centre.x), Math.floor(centre.y), 1, 1).data ?? [])];
+    const shown = [.../** @type {any} */ (window).readPixels(canvas, Math.floor(centre.x), Math.floor(centre.y), 1, 1)];
     const top = PRESSURE_TABLE.length - 1;
     const entry = Math.min(top, Math.floor((values[peak] * top) / viewer.maps.maxKpa + 0.5));
     return {

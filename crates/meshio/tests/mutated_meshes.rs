@@ -187,16 +187,9 @@ proptest! {
             apply(&mut bytes, mutation);
         }
         if let Err(message) = read(seed.reader, &bytes) {
-            prop_assert!(!message.trim().is_empty(), "{:?}: an empty error message", seed.reader);
             // One printable line a person can read: untrusted text is quoted escaped and cut.
-            prop_assert!(
-                !message.chars().any(|c| c.is_control() && c != '\t'),
-                "{:?}: the message is not one printable line: {:?}", seed.reader, message
-            );
-            prop_assert!(
-                message.chars().count() <= 1000,
-                "{:?}: a message of {} characters: {:.200}", seed.reader, message.chars().count(), message
-            );
+            let problem = stancelab_testdata::message_problem(&message);
+            prop_assert!(problem.is_none(), "{:?}: {}", seed.reader, problem.unwrap_or_default());
         }
     }
 }

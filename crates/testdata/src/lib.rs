@@ -115,6 +115,25 @@ fn text(bytes: Vec<u8>, path: &Path) -> String {
     String::from_utf8(bytes).unwrap_or_else(|e| panic!("{} is not UTF-8 ({e})", path.display()))
 }
 
+/// The longest error message a person can still read, in characters (the fuzz targets' limit).
+pub const MAX_MESSAGE_CHARS: usize = 1000;
+
+/// What makes `message` unfit to show a person, or `None`: empty, more than one line or with
+/// another control character (a tab is allowed), or longer than [`MAX_MESSAGE_CHARS`].
+#[must_use]
+pub fn message_problem(message: &str) -> Option<String> {
+    if message.trim().is_empty() {
+        return Some("an empty error message".to_owned());
+    }
+    if message.chars().any(|c| c.is_control() && c != '\t') {
+        return Some(format!(
+            "the message is not one printable line: {message:?}"
+        ));
+    }
+    let chars = message.chars().count();
+    (chars > MAX_MESSAGE_CHARS).then(|| format!("a message of {chars} characters: {message:.200}"))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -129,5 +148,18 @@ mod tests {
     #[test]
     fn a_missing_shared_file_is_none() {
         assert_eq!(read_shared("no/such/file.bin"), None);
+    }
+
+    #[test]
+    fn a_readable_message_has_no_problem_and_others_say_theirs() {
+        assert_eq!(message_problem("a.mot, line 3: `x` is not a number"), None);
+        assert_eq!(message_problem("tab\tallowed"), None);
+        assert!(message_problem("  ").unwrap().contains("empty"));
+        assert!(message_problem("two\nlines")
+            .unwrap()
+            .contains("not one printable line"));
+        assert!(message_problem(&"x".repeat(1001))
+            .unwrap()
+            .contains("1001 characters"));
     }
 }
