@@ -189,16 +189,9 @@ pub fn read_any(
             reason: "a .npy array stores no pitch, rate or units; give pitch_mm and rate_hz (and units, default kPa)".to_owned(),
         });
     }
+    // `import_pressure` validates what it imports (the checks `stancelab import` and a bundle
+    // write make), so that `info`, the page and `import` accept the same files.
     let trial = import_pressure(bytes, name, &import)?;
-    // The same checks `stancelab import` and a bundle write make, so that `info`, the page
-    // and `import` accept the same files.
-    trial.validate().map_err(|e| match e {
-        TrialError::Invalid { what, detail } => TrialError::Invalid {
-            what: format!("{what} in {}", stancelab_core::text::quote(name, 200)),
-            detail,
-        },
-        e => e,
-    })?;
     Ok((trial, FileKind::Pressure(format)))
 }
 

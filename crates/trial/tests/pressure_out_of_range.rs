@@ -95,3 +95,32 @@ fn a_numpy_value_beyond_the_stored_range_is_refused() {
     let (frame, cell, found) = refused(import_pressure(&huge, "huge.npy", &options));
     assert_eq!((frame, cell, found.as_str()), (2, 1, "1e39"));
 }
+
+/// A negative pressure is refused by the importer itself (not only by `read_any`), in every
+/// text format: what `import_pressure` accepts passes `Trial::validate`.
+#[test]
+fn a_negative_pressure_is_refused_by_every_importer() {
+    let csv = "# stancelab-pressure-csv: 1\n# rows: 1\n# cols: 2\n# pitch_mm: 5\n# rate_hz: 100\n\
+               # units: kPa\n0,100,300\n0.01,-2.5,0\n";
+    let fscan = String::from_utf8(real_data(FSCAN_LEFT)).expect("ASCII");
+    let first_frame = fscan.find("Frame 1\r\n").expect("frame 1") + "Frame 1\r\n".len();
+    let cell = first_frame + fscan[first_frame..].find('0').expect("a measured cell");
+    let fscan = format!("{}-36{}", &fscan[..cell], &fscan[cell + 1..]);
+    let pedar = String::from_utf8(real_data(PEDAR))
+        .expect("ASCII")
+        .replacen(" 15.000", " -7.500", 1);
+    for (bytes, name) in [
+        (csv.to_owned(), "negative.csv"),
+        (fscan, "negative.asf"),
+        (pedar, "negative.asc"),
+    ] {
+        let error = import_pressure(bytes.as_bytes(), name, &ImportOptions::default())
+            .expect_err("a negative pressure");
+        let message = error.to_string();
+        assert!(
+            message.contains("pressures must be >= 0"),
+            "{name}: {message}"
+        );
+        assert!(message.contains(name), "{name}: {message}");
+    }
+}

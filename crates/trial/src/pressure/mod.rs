@@ -117,7 +117,8 @@ impl Default for ImportOptions {
 /// # Errors
 /// [`TrialError::UnknownFormat`] when detection fails; otherwise the importer's error naming file, line and frame
 /// (truncated data, a frame with the wrong number of cells, unknown units, a header claiming more than
-/// `options.max_values` values, ...).
+/// `options.max_values` values, ...); [`TrialError::Invalid`] for a trial that fails
+/// [`Trial::validate`] (a negative pressure, ...).
 pub fn import_pressure(
     bytes: &[u8],
     name_hint: &str,
@@ -129,13 +130,23 @@ pub fn import_pressure(
             file: name_hint.to_owned(),
         })?,
     };
-    match format {
+    let trial = match format {
         PressureFormat::TekscanAsf => asf::import_asf(&text::text_of(bytes), name_hint, options),
         PressureFormat::PedarAsc => pedar::import_pedar(&text::text_of(bytes), name_hint, options),
         PressureFormat::Npy => npy::import_npy(bytes, name_hint, options),
         PressureFormat::StancelabCsv => csv::import_csv(&text::text_of(bytes), name_hint, options),
         PressureFormat::Bundle => crate::bundle::read_bundle_named(bytes, name_hint),
-    }
+    }?;
+    // What every importer gives passes the trial's own checks (e.g. no negative pressure), so
+    // that `info`, the page, `import` and a bundle write accept the same files.
+    trial.validate().map_err(|e| match e {
+        TrialError::Invalid { what, detail } => TrialError::Invalid {
+            what: format!("{what} in {}", stancelab_core::text::quote(name_hint, 200)),
+            detail,
+        },
+        e => e,
+    })?;
+    Ok(trial)
 }
 
 /// Detects the format: binary magic (`\x93NUMPY`, `STLB`), then the first text line (`DATA_TYPE` of F-Scan,
