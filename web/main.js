@@ -12,6 +12,15 @@ import { ModelPanel } from './model_panel.js';
 import { StanceSession } from './session.js';
 import { Superseded } from './simulator.js';
 
+/**
+ * The positive number typed in `input`, or null (empty, not a number, zero or negative).
+ * @param {HTMLInputElement} input
+ */
+function positive(input) {
+  const v = Number(input.value);
+  return input.value.trim() !== '' && Number.isFinite(v) && v > 0 ? v : null;
+}
+
 /** Resolves in a later task, so that the browser can paint and handle input in between. */
 const nextTask = () => new Promise((resolve) => setTimeout(resolve, 0));
 import { showRegionTable, showStatistics, statisticsCsv } from './stats_table.js';
@@ -372,10 +381,6 @@ class Viewer {
     const topLock = element('scale-lock', HTMLInputElement);
     const diff = element('difference-max', HTMLInputElement);
     const diffLock = element('difference-lock', HTMLInputElement);
-    const positive = (/** @type {HTMLInputElement} */ input) => {
-      const v = Number(input.value);
-      return input.value.trim() !== '' && Number.isFinite(v) && v > 0 ? v : null;
-    };
     top.addEventListener('input', () => {
       if (positive(top) === null) return;
       topLock.checked = true;
@@ -411,12 +416,8 @@ class Viewer {
     if (session === null) return;
     const top = element('scale-max', HTMLInputElement);
     const diff = element('difference-max', HTMLInputElement);
-    const typed = (/** @type {HTMLInputElement} */ input) => {
-      const v = Number(input.value);
-      return input.value.trim() !== '' && Number.isFinite(v) && v > 0 ? v : null;
-    };
-    const lockedTop = element('scale-lock', HTMLInputElement).checked ? typed(top) : null;
-    const lockedDiff = element('difference-lock', HTMLInputElement).checked ? typed(diff) : null;
+    const lockedTop = element('scale-lock', HTMLInputElement).checked ? positive(top) : null;
+    const lockedDiff = element('difference-lock', HTMLInputElement).checked ? positive(diff) : null;
     // With a second trial beside, the automatic scale covers both.
     this.maps.maxKpa = lockedTop ?? niceMaxKpa(Math.max(session.maxKpa, this.second?.maxKpa ?? 0));
     // The difference scale ends at 99 % of the differences (rounded up), not at the largest,

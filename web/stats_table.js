@@ -57,6 +57,36 @@ export function formatNumber(value, decimals) {
 const MATCHED_BY_CONSTRUCTION = new Set(['vertical_force_rmse_n', 'vertical_force_rmse_pct', 'cop.mean_mm', 'cop.max_mm']);
 
 /**
+ * A table's header row of column headings.
+ * @param {HTMLTableElement} table
+ * @param {string[]} texts
+ */
+function headerRow(table, texts) {
+  const head = table.createTHead().insertRow();
+  for (const text of texts) {
+    const th = document.createElement('th');
+    th.scope = 'col';
+    th.textContent = text;
+    head.append(th);
+  }
+}
+
+/**
+ * One cell per column: the module's value in data-value, rounded for people in the text.
+ * @param {HTMLTableRowElement} row
+ * @param {any} entry
+ * @param {[string, string, number][]} columns
+ */
+function valueCells(row, entry, columns) {
+  for (const [key, , decimals] of columns) {
+    const cell = row.insertCell();
+    cell.dataset.key = key;
+    cell.dataset.value = String(entry[key]);
+    cell.textContent = formatNumber(entry[key], decimals);
+  }
+}
+
+/**
  * @typedef {object} StatisticsContext
  * @property {number} first the stance's first recording frame (the table numbers frames as the timeline does)
  * @property {string} drive `force_plate` or `pressure`
@@ -92,13 +122,7 @@ export function showStatistics(table, summary, statistics, onSeek, context = { f
   table.replaceChildren();
   const caption = table.createCaption();
   caption.textContent = `Seed 000 metrics, contact threshold ${formatNumber(statistics?.contact_threshold_kpa, 0)} kPa`;
-  const head = table.createTHead().insertRow();
-  for (const text of ['instant', 'region', 'stance frame', ...INSTANT_COLUMNS.map((c) => c[1])]) {
-    const th = document.createElement('th');
-    th.scope = 'col';
-    th.textContent = text;
-    head.append(th);
-  }
+  headerRow(table, ['instant', 'region', 'stance frame', ...INSTANT_COLUMNS.map((c) => c[1])]);
   const body = table.createTBody();
   for (const entry of statistics?.instants ?? []) {
     const row = body.insertRow();
@@ -117,12 +141,7 @@ export function showStatistics(table, summary, statistics, onSeek, context = { f
     const frameCell = row.insertCell();
     frameCell.dataset.recordingFrame = String(entry.frame);
     frameCell.textContent = String(entry.frame - context.first);
-    for (const [key, , decimals] of INSTANT_COLUMNS) {
-      const cell = row.insertCell();
-      cell.dataset.key = key;
-      cell.dataset.value = String(entry[key]);
-      cell.textContent = formatNumber(entry[key], decimals);
-    }
+    valueCells(row, entry, INSTANT_COLUMNS);
   }
 }
 
@@ -167,13 +186,7 @@ export const REGION_COLUMNS = [
 export function showRegionTable(table, statistics) {
   table.replaceChildren();
   table.createCaption().textContent = 'Regions over the whole stance';
-  const head = table.createTHead().insertRow();
-  for (const text of ['region', ...REGION_COLUMNS.map((c) => c[1])]) {
-    const th = document.createElement('th');
-    th.scope = 'col';
-    th.textContent = text;
-    head.append(th);
-  }
+  headerRow(table, ['region', ...REGION_COLUMNS.map((c) => c[1])]);
   const body = table.createTBody();
   for (const entry of statistics?.areas ?? []) {
     const row = body.insertRow();
@@ -182,11 +195,6 @@ export function showRegionTable(table, statistics) {
     th.scope = 'row';
     th.textContent = row.dataset.area ?? '';
     row.append(th);
-    for (const [key, , decimals] of REGION_COLUMNS) {
-      const cell = row.insertCell();
-      cell.dataset.key = key;
-      cell.dataset.value = String(entry[key]);
-      cell.textContent = formatNumber(entry[key], decimals);
-    }
+    valueCells(row, entry, REGION_COLUMNS);
   }
 }

@@ -175,6 +175,23 @@ impl SessionCore {
         Ok(self.prepared.simulate(model)?.simulated.frames_pa)
     }
 
+    /// Whether `len` values can be this session's simulated maps (frames x rows x cols), checked
+    /// before they are copied in.
+    ///
+    /// # Errors
+    /// [`SessionError::Simulated`] for another count.
+    pub fn check_simulated_len(&self, len: usize) -> Result<(), SessionError> {
+        let expected = self.prepared.measured().frames_pa.len();
+        if len == expected {
+            return Ok(());
+        }
+        Err(SessionError::Simulated {
+            reason: format!(
+                "{len} values, but this session's maps have {expected} (frames x rows x cols); simulate with a session of the same trial, stance and drive"
+            ),
+        })
+    }
+
     /// Takes `frames_pa` as the simulated maps of `model` (what [`SessionCore::simulate`] of a
     /// session of the same trial and options gave) and re-compares: [`SessionCore::set_model`]
     /// without the simulation. On an error nothing changes.
@@ -183,16 +200,8 @@ impl SessionCore {
     /// [`SessionError::Simulated`] for maps of another size, or with a negative or non-finite
     /// pressure; [`SessionError::Pipeline`] when they cannot be compared.
     pub fn adopt(&mut self, model: ModelConfig, frames_pa: Vec<f64>) -> Result<(), SessionError> {
+        self.check_simulated_len(frames_pa.len())?;
         let measured = self.prepared.measured();
-        let expected = measured.frames_pa.len();
-        if frames_pa.len() != expected {
-            return Err(SessionError::Simulated {
-                reason: format!(
-                    "{} values, but this session's maps have {expected} (frames x rows x cols); simulate with a session of the same trial, stance and drive",
-                    frames_pa.len()
-                ),
-            });
-        }
         if let Some(i) = frames_pa.iter().position(|p| !p.is_finite() || *p < 0.0) {
             return Err(SessionError::Simulated {
                 reason: format!(

@@ -35,6 +35,21 @@ struct SessionOptions {
     model: ModelConfig,
 }
 
+/// How a `Session` and a `Simulator` of the page prepare a trial: the same options, so that a
+/// simulator's maps fit its session, and the page's memory bound.
+fn page_prepare_options(
+    stance: Option<usize>,
+    drive: Option<stancelab_pipeline::Drive>,
+    side: Option<stancelab_core::geometry::Side>,
+) -> PrepareOptions {
+    PrepareOptions {
+        stance,
+        drive,
+        side,
+        max_prepared_values: Some(SESSION_MAX_VALUES),
+    }
+}
+
 fn which(text: &str) -> Result<Which, SessionError> {
     Which::parse(text).ok_or_else(|| SessionError::Which(text.to_owned()))
 }
@@ -94,12 +109,7 @@ impl Session {
         let core = SessionCore::new(
             trial.data(),
             trial.file(),
-            &PrepareOptions {
-                stance: options.stance,
-                drive: options.drive,
-                side: options.side,
-                max_prepared_values: Some(SESSION_MAX_VALUES),
-            },
+            &page_prepare_options(options.stance, options.drive, options.side),
             options.model,
         )?;
         Ok(Self { core })
@@ -130,16 +140,7 @@ impl Session {
         config: JsValue,
         frames_pa: &js_sys::Float64Array,
     ) -> Result<(), JsError> {
-        let expected = self.core.prepared().measured().frames_pa.len();
-        if frames_pa.length() as usize != expected {
-            return Err(SessionError::Simulated {
-                reason: format!(
-                    "{} values, but this session's maps have {expected} (frames x rows x cols); simulate with a session of the same trial, stance and drive",
-                    frames_pa.length()
-                ),
-            }
-            .into());
-        }
+        self.core.check_simulated_len(frames_pa.length() as usize)?;
         let model: ModelConfig = from_js(Some(config), "model")?;
         Ok(self.core.adopt(model, frames_pa.to_vec())?)
     }
@@ -514,12 +515,7 @@ impl Simulator {
         let options: SimulatorOptions = from_js(options, "simulator options")?;
         let prepared = stancelab_pipeline::prepare(
             trial.data(),
-            &PrepareOptions {
-                stance: options.stance,
-                drive: options.drive,
-                side: options.side,
-                max_prepared_values: Some(SESSION_MAX_VALUES),
-            },
+            &page_prepare_options(options.stance, options.drive, options.side),
         )
         .map_err(SessionError::from)?;
         Ok(Self { prepared })
