@@ -3,13 +3,13 @@
 
 use glam::{DQuat, DVec2, DVec3};
 use stancelab_core::gait::WalkingStance;
-use stancelab_core::geometry::{ContactElements, Side, SoleMesh, SoleParams};
+use stancelab_core::geometry::{ContactElements, Segment, Side, SoleMesh, SoleParams};
 use stancelab_core::laws::{
     ContactModel, ElementProperties, Friction, LinearSpringDamper, NormalLaw, RegionalModuli,
 };
 use stancelab_core::solve::{
     simulate_load_driven, simulate_pose_driven, LoadDrivenOptions, LoadFrame, PerElement,
-    StanceFrame,
+    StanceFrame, TiltPivot,
 };
 use stancelab_core::Pose;
 
@@ -131,15 +131,15 @@ fn load_driven_recovers_pose_driven_kinematics() {
         .map(|m| m.force_n.z)
         .fold(f64::INFINITY, f64::min);
     assert!(least > 200.0, "least load {least} N");
-    let solved = simulate_load_driven(
-        &model,
-        &elements,
-        None,
-        &frames,
-        &LoadDrivenOptions::default(),
-        PerElement::Drop,
-    )
-    .unwrap();
+    // The markers give the truth's horizontal position exactly: turning about the foot origin
+    // keeps it (the centre-of-pressure pivot would move the origin by the tilt correction
+    // times its height, 1e-3 rad off here).
+    let options = LoadDrivenOptions {
+        tilt_pivot: TiltPivot::FootOrigin,
+        ..LoadDrivenOptions::default()
+    };
+    let solved =
+        simulate_load_driven(&model, &elements, None, &frames, &options, PerElement::Drop).unwrap();
     for (f, s) in frames.iter().zip(&solved.frames) {
         let cop = s.cop_m.unwrap().truncate();
         assert!(
@@ -339,5 +339,127 @@ fn unreachable_centre_of_pressure_matches_force_and_is_smooth() {
             second <= 0.1 * first + 1e-12,
             "frame {k}: second difference {second} m against first {first} m"
         );
+    }
+}
+
+/// A heel-raised foot (push-off: pitched 17 deg onto its forefoot, the toes turned back flat at
+/// the MTP hinge) whose marker pose is 1 deg off in pitch: about the centre of pressure, the solved pose differs from the marker pose by
+/// a turn about the horizontal axis through the measured centre of pressure on the ground plus
+/// a vertical shift, so the sole point that the markers put over the centre of pressure stays
+/// over it; about the foot origin, the origin's horizontal position is kept exactly and that
+/// sole point moves by about the correction times the origin's height (0.9 mm).
+#[test]
+fn tilts_turn_about_the_chosen_pivot() {
+    let sole = sole(Side::Right);
+    let elements = ContactElements::from_sole(&sole).unwrap();
+    let model = dem(&elements, 0.0);
+    let hinge = sole.hinge();
+    let truth = Pose::at_rest(DVec3::new(0.0, 0.0, 0.0), DQuat::from_rotation_y(0.3));
+    let truth_frames: Vec<StanceFrame> = (0..3)
+        .map(|i| StanceFrame {
+            t_s: 0.01 * i as f64,
+            foot: Pose::at_rest(
+                truth.position_m + DVec3::new(0.0, 0.0, -0.007 - 0.0005 * i as f64),
+                truth.orientation,
+            ),
+            mtp_angle_rad: 0.3,
+            ..StanceFrame::default()
+        })
+        .collect();
+    // The heel origin of a foot turned 17 deg about it sits on the ground; lift it so that the
+    // forefoot touches: the truth's lowest sole point 7-8 mm into the ground.
+    let (toes_q, toes_t) = sole.toes_transform(0.3);
+    let lowest = (0..sole.mesh.triangles.len())
+        .map(|i| {
+            let c = sole.mesh.centroid(i);
+            let c = if sole.segment[i] == Segment::Toes {
+                toes_q * c + toes_t
+            } else {
+                c
+            };
+            (truth.orientation * c).z
+        })
+        .fold(f64::INFINITY, f64::min);
+    let truth_frames: Vec<StanceFrame> = truth_frames
+        .into_iter()
+        .map(|mut f| {
+            f.foot.position_m.z -= lowest;
+            f
+        })
+        .collect();
+    let measured = simulate_pose_driven(
+        &model,
+        &elements,
+        Some(&hinge),
+        &truth_frames,
+        PerElement::Drop,
+    )
+    .unwrap();
+    let marker_error = DQuat::from_rotation_y(0.0175);
+    let frames: Vec<LoadFrame> = truth_frames
+        .iter()
+        .zip(&measured.frames)
+        .map(|(t, m)| LoadFrame {
+            t_s: t.t_s,
+            vertical_force_n: m.force_n.z,
+            cop_m: m.cop_m.unwrap().truncate(),
+            start: Pose::at_rest(t.foot.position_m, marker_error * t.foot.orientation),
+            mtp_angle_rad: Some(0.3),
+        })
+        .collect();
+    let least = frames
+        .iter()
+        .map(|f| f.vertical_force_n)
+        .fold(f64::INFINITY, f64::min);
+    assert!(least > 100.0, "least load {least} N");
+    let solve = |tilt_pivot| {
+        let options = LoadDrivenOptions {
+            tilt_pivot,
+            ..LoadDrivenOptions::default()
+        };
+        simulate_load_driven(
+            &model,
+            &elements,
+            Some(&hinge),
+            &frames,
+            &options,
+            PerElement::Drop,
+        )
+        .unwrap()
+    };
+    let about_cop = solve(TiltPivot::CentreOfPressure);
+    let about_origin = solve(TiltPivot::FootOrigin);
+    for (k, f) in frames.iter().enumerate() {
+        // The sole point the markers put on the ground under the centre of pressure.
+        let under = f.start.orientation.inverse() * (f.cop_m.extend(0.0) - f.start.position_m);
+        let at = |p: &Pose| p.position_m + p.orientation * under;
+        let kept = at(&about_cop.kinematics[k].foot).truncate() - f.cop_m;
+        assert!(
+            kept.length() < 1e-9,
+            "frame {k}: moved {kept} m about the centre of pressure"
+        );
+        let origin = about_origin.kinematics[k].foot.position_m.truncate();
+        let held = origin - f.start.position_m.truncate();
+        assert!(held.length() < 1e-12, "frame {k}: origin moved {held} m");
+        // The 1 deg correction times the origin's height (54 mm): about 0.9 mm.
+        let height = f.start.position_m.z;
+        let slid = (at(&about_origin.kinematics[k].foot).truncate() - f.cop_m).length();
+        assert!(
+            slid > 0.5 * 0.0175 * height,
+            "frame {k}: about the origin the point moved only {slid} m"
+        );
+        for (name, result) in [
+            ("centre of pressure", &about_cop),
+            ("origin", &about_origin),
+        ] {
+            let s = &result.frames[k];
+            assert!((s.force_n.z - f.vertical_force_n).abs() < 1e-5 * f.vertical_force_n);
+            let cop = s.cop_m.unwrap().truncate();
+            assert!(
+                (cop - f.cop_m).length() < 1e-5,
+                "about the {name}, frame {k}: cop {cop} vs {}",
+                f.cop_m
+            );
+        }
     }
 }

@@ -43,7 +43,7 @@ pub use summary::{
 use stancelab_compare::{CompareOptions, Comparison, MapSeries, StanceComparison};
 use stancelab_core::geometry::{ContactElements, SoleMesh};
 use stancelab_core::laws::ContactModel;
-use stancelab_core::solve::{simulate_sole_stance, PerElement, StanceResult};
+use stancelab_core::solve::{simulate_sole_stance, PerElement, StanceResult, TiltPivot};
 
 use crate::error::AtStage;
 use crate::rasterise::{rasterise_frames, Solved};
@@ -79,6 +79,9 @@ impl PreparedTrial {
             shaped.0,
             shaped.1,
             &model.effects.loads(loads),
+            // The measured loads fix the tilt; turning it about the measured centre of pressure
+            // keeps the loaded region where the plate measured it.
+            TiltPivot::CentreOfPressure,
             per_element,
         )
         .at("simulating the stance")

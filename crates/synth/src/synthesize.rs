@@ -4,7 +4,9 @@ use serde::{Deserialize, Serialize};
 use stancelab_core::geometry::{ContactElements, Region, SoleMesh};
 use stancelab_core::laws::{ContactModel, NormalLaw};
 use stancelab_core::raster::{rasterize_stance, resample_frames, OutsideSpan};
-use stancelab_core::solve::{simulate_sole_stance, thickness_factors, PerElement, StanceResult};
+use stancelab_core::solve::{
+    simulate_sole_stance, thickness_factors, PerElement, StanceResult, TiltPivot,
+};
 use stancelab_trial::{
     AnteriorDirection, GridPlacement, MeasuredPressure, Provenance, SensorLayout, Subject, Trial,
 };
@@ -168,7 +170,16 @@ pub fn synthesize_hidden(
             load.raise_mtp(extra);
         }
     }
-    let stance = simulate_sole_stance(&contact, &sole, &elements, &loads, PerElement::Keep)?;
+    // The truth's foot keeps the horizontal position of its prescribed roll-over (the poses its
+    // markers are drawn from): its tilts turn about the foot origin.
+    let stance = simulate_sole_stance(
+        &contact,
+        &sole,
+        &elements,
+        &loads,
+        TiltPivot::FootOrigin,
+        PerElement::Keep,
+    )?;
     let series = stance
         .elements
         .as_ref()

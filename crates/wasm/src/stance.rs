@@ -8,7 +8,9 @@ use stancelab_core::laws::{
     ContactModel, ElementProperties, Friction, LinearSpringDamper, NormalLaw,
 };
 use stancelab_core::raster::{rasterize_frame, SensorGrid};
-use stancelab_core::solve::{simulate_pose_driven, simulate_sole_stance, PerElement, StanceResult};
+use stancelab_core::solve::{
+    simulate_pose_driven, simulate_sole_stance, PerElement, StanceResult, TiltPivot,
+};
 use stancelab_core::{CoreError, InputError, MeshError};
 use stancelab_meshio::{read_mesh, read_poses, MeshIoError, PoseError, Units};
 use thiserror::Error;
@@ -155,7 +157,14 @@ impl DefaultStance {
         let elements = ContactElements::from_sole(&sole)?;
         let model = linear_model(&elements, stiffness_pa_per_m, dissipation_s_per_m)?;
         let loads = WalkingStance::default().load_frames(&sole);
-        let result = simulate_sole_stance(&model, &sole, &elements, &loads, PerElement::Keep)?;
+        let result = simulate_sole_stance(
+            &model,
+            &sole,
+            &elements,
+            &loads,
+            TiltPivot::default(),
+            PerElement::Keep,
+        )?;
         let length = sole.params.foot_length_m;
         let grid = SensorGrid {
             rows: (0.16 / MAP_PITCH_M).round() as usize,

@@ -4,6 +4,12 @@
 //! Seed 000 (section 2.2) drives its contact model by a tracked forward simulation; when only
 //! loads are measured (a force plate, or a pressure plate's total load and load centroid) the
 //! same three conditions fix the three out-of-plane degrees of freedom of the foot directly.
+//!
+//! The solve corrects the marker pose by a height and two tilts. The tilts turn about the
+//! measured centre of pressure on the ground by default ([`TiltPivot`]): a correction about a
+//! point above the ground also shifts the contact horizontally, and at push-off, where the
+//! contact is a narrow strip under the metatarsal heads, shifting it by a few millimetres moves
+//! the load between sensor cells far more than the tilt changes it.
 
 use glam::{DMat3, DQuat, DVec2, DVec3};
 use serde::{Deserialize, Serialize};
@@ -45,6 +51,28 @@ pub struct LoadDrivenOptions {
     pub cop_tolerance_m: f64,
     /// Iteration limit per frame.
     pub max_iterations: usize,
+    /// What pitch and roll turn about.
+    #[serde(default)]
+    pub tilt_pivot: TiltPivot,
+}
+
+/// The point the load-driven solve's pitch and roll turn about.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TiltPivot {
+    /// The measured centre of pressure on the ground (the last one measured under a load of at
+    /// least `low_load_n`; the foot's origin before the first, and when the sole's plan does not
+    /// reach over it): the correction tilts
+    /// the foot about where it loads the ground, so the loaded region does not slide across
+    /// the plate. The foot's horizontal position moves by the correction times the origin's
+    /// height.
+    #[default]
+    CentreOfPressure,
+    /// The foot's origin (the heel, from the markers): its measured horizontal position is kept
+    /// exactly, and the loaded region slides with every correction, by the correction times
+    /// the origin's height above the ground (at push-off, with the heel 0.13 m up, 2.3 mm per
+    /// degree under the metatarsal heads).
+    FootOrigin,
 }
 
 impl Default for LoadDrivenOptions {
@@ -54,6 +82,7 @@ impl Default for LoadDrivenOptions {
             force_tolerance: 1e-6,
             cop_tolerance_m: 1e-6,
             max_iterations: 40,
+            tilt_pivot: TiltPivot::default(),
         }
     }
 }
@@ -263,6 +292,8 @@ pub fn simulate_load_driven(
     let mut kinematics = Vec::with_capacity(frames.len());
     let mut tilt = Tilt::default();
     let mut previous: Option<Previous> = None;
+    let mut last_cop: Option<DVec2> = None;
+    let plan = plan_box(elements);
     let order = elements.cluster_order();
     let friction = !matches!(model.friction(), crate::laws::Friction::None);
     for (k, frame) in frames.iter().enumerate() {
@@ -274,7 +305,14 @@ pub fn simulate_load_driven(
         };
         let poses = stance_frame.segment_poses(hinge);
         let load = frame.vertical_force_n;
-        let geometry = frame_geometry(elements, &poses);
+        if load >= options.low_load_n && frame.cop_m.is_finite() {
+            last_cop = Some(frame.cop_m);
+        }
+        let pivot = match (options.tilt_pivot, last_cop) {
+            (TiltPivot::CentreOfPressure, Some(cop)) => ground_pivot(&poses.foot, cop, plan),
+            _ => poses.foot.position_m,
+        };
+        let geometry = frame_geometry(elements, &poses, pivot);
         let dt = if k > 0 {
             frame.t_s - frames[k - 1].t_s
         } else {
@@ -391,10 +429,34 @@ fn validate_load_frames(frames: &[LoadFrame]) -> Result<(), InputError> {
     Ok(())
 }
 
-/// Element positions relative to the foot origin, about which pitch and roll turn, so that the
-/// measured horizontal position of the foot is kept exactly.
-fn frame_geometry(elements: &ContactElements, poses: &crate::solve::SegmentPoses) -> FrameGeometry {
-    let pivot = poses.foot.position_m;
+/// The plan bounding box `(lo, hi)` of the elements in the foot frame at rest, m.
+fn plan_box(elements: &ContactElements) -> (DVec2, DVec2) {
+    elements.centroid.iter().fold(
+        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+        |(lo, hi), c| (lo.min(c.truncate()), hi.max(c.truncate())),
+    )
+}
+
+/// The ground point the tilts turn about for a measured centre of pressure `cop`: the point
+/// itself when the foot (at `foot`, its plan box `plan` in its own frame) reaches over it, else
+/// the foot's origin, so that a centre of pressure the foot cannot reach does not swing the
+/// foot towards it.
+fn ground_pivot(foot: &Pose, cop: DVec2, (lo, hi): (DVec2, DVec2)) -> DVec3 {
+    let local = foot.orientation.normalize().inverse() * (cop.extend(0.0) - foot.position_m);
+    let p = local.truncate();
+    if p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y {
+        cop.extend(0.0)
+    } else {
+        foot.position_m
+    }
+}
+
+/// Element positions relative to `pivot`, about which pitch and roll turn ([`TiltPivot`]).
+fn frame_geometry(
+    elements: &ContactElements,
+    poses: &crate::solve::SegmentPoses,
+    pivot: DVec3,
+) -> FrameGeometry {
     let forward = poses.foot.orientation.normalize() * DVec3::X;
     let heading = DVec3::new(forward.x, forward.y, 0.0)
         .try_normalize()

@@ -10,6 +10,6 @@ pub mod sole_stance;
 pub use effects::thickness_factors;
 pub use element_forces::PerElement;
 pub use frame::{evaluate_frame, ElementForces, FrameSummary, SegmentPoses};
-pub use load_driven::{simulate_load_driven, LoadDrivenOptions, LoadFrame};
+pub use load_driven::{simulate_load_driven, LoadDrivenOptions, LoadFrame, TiltPivot};
 pub use pose_driven::{simulate_pose_driven, ElementSeries, StanceFrame, StanceResult};
 pub use sole_stance::simulate_sole_stance;

@@ -5,11 +5,12 @@ use crate::error::InputError;
 use crate::geometry::{ContactElements, SoleMesh};
 use crate::laws::ContactModel;
 use crate::solve::element_forces::PerElement;
-use crate::solve::load_driven::{simulate_load_driven, LoadDrivenOptions, LoadFrame};
+use crate::solve::load_driven::{simulate_load_driven, LoadDrivenOptions, LoadFrame, TiltPivot};
 use crate::solve::pose_driven::StanceResult;
 
 /// [`simulate_load_driven`] on `sole` (its contact `elements`, bound by `model`), the toes
-/// turning about the sole's MTP hinge, with the default solver settings.
+/// turning about the sole's MTP hinge, with the default solver settings and the tilts turning
+/// about `tilt_pivot`.
 ///
 /// # Errors
 /// As [`simulate_load_driven`].
@@ -18,15 +19,13 @@ pub fn simulate_sole_stance(
     sole: &SoleMesh,
     elements: &ContactElements,
     loads: &[LoadFrame],
+    tilt_pivot: TiltPivot,
     per_element: PerElement,
 ) -> Result<StanceResult, InputError> {
     let hinge = sole.hinge();
-    simulate_load_driven(
-        model,
-        elements,
-        Some(&hinge),
-        loads,
-        &LoadDrivenOptions::default(),
-        per_element,
-    )
+    let options = LoadDrivenOptions {
+        tilt_pivot,
+        ..LoadDrivenOptions::default()
+    };
+    simulate_load_driven(model, elements, Some(&hinge), loads, &options, per_element)
 }
