@@ -327,11 +327,11 @@ fn diagnose_reports_the_personal_sole() {
 }
 
 /// On a damped foot with a hidden relief (the healthy default's 1 s/m) the catalogue names
-/// nothing (damping explains under half of the excess over the floor), and the relief fitted
-/// without the damping lowers the fitted frames' error but not the held-out one: it is reported
-/// as `personalised` and not kept, so the final model stays on the parametric sole.
+/// nothing on the parametric sole; the personal relief lowers the held-out error and is kept,
+/// and from it the damping is named, with c within 5 % of the truth's 1 s/m (1.002 when this
+/// was written) and k within 5 % of its 1e7 Pa/m.
 #[test]
-fn diagnose_keeps_no_relief_that_does_not_hold_out() {
+fn diagnose_fits_the_relief_and_then_names_the_damping_it_hid() {
     let path = trial_hiding("diagnose-sole-damped", None, Some(&hidden_relief()));
     let (code, out, err) = stancelab(&["diagnose", path.to_str().unwrap(), "--json"]);
     assert_eq!(code, 0, "{err}");
@@ -340,19 +340,24 @@ fn diagnose_keeps_no_relief_that_does_not_hold_out() {
     let personal = &v["personalised"];
     assert!(personal["model"]["relief"].is_object(), "{personal}");
     let held = personal["rmse_held_out_kpa"].as_f64().unwrap();
-    let fit = personal["rmse_fit_kpa"].as_f64().unwrap();
-    assert!(held >= generic, "personal {held} vs generic {generic}");
+    assert!(held < generic, "personal {held} vs generic {generic}");
     assert!(
-        fit < 0.8 * v["base"]["rmse_fit_kpa"].as_f64().unwrap(),
-        "fitted frames {fit}"
-    );
-    assert!(
-        v["final_model"].get("relief").is_none(),
+        v["final_model"]["relief"].is_object(),
         "{}",
         v["final_model"]
     );
-    assert_eq!(
-        v["final_calibration"]["rmse_held_out_kpa"].as_f64(),
-        Some(generic)
-    );
+    let steps = v["steps"].as_array().unwrap();
+    assert_eq!(steps[0]["effect"], "damping", "{}", v["steps"]);
+    let c = steps[0]["parameters"]["damping.dissipation_s_per_m"]["value"]
+        .as_f64()
+        .unwrap();
+    let k = steps[0]["parameters"]["stiffness_pa_per_m"]["value"]
+        .as_f64()
+        .unwrap();
+    assert!((c - 1.0).abs() < 0.05, "c = {c} s/m");
+    assert!((k / 1e7 - 1.0).abs() < 0.05, "k = {k} Pa/m");
+    let last = v["final_calibration"]["rmse_held_out_kpa"]
+        .as_f64()
+        .unwrap();
+    assert!(last < 0.6 * generic, "final {last} vs generic {generic}");
 }

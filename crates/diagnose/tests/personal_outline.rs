@@ -32,7 +32,7 @@ fn options(sole: SoleShape) -> DiagnoseOptions {
 }
 
 /// On a foot of another plan the personal outline is kept, lowers the held-out error against
-/// the generic sole (7.56 -> 6.61 kPa when this was written, truth 0.91), narrows the heel
+/// the generic sole (7.11 -> 4.53 kPa when this was written, truth 0.91), narrows the heel
 /// against the forefoot as the hidden plan does, and no effect is named; the generic sole fits
 /// none.
 #[test]

@@ -57,10 +57,11 @@ fn options(sole: SoleShape) -> DiagnoseOptions {
 }
 
 /// On the generic sole the foot's own relief leaves a misfit well above what the truth leaves.
-/// The personal relief names nothing, closes at least half of the gap to the truth over the
-/// whole stance's held-out frames and from foot flat to heel rise (20-75 % of stance; 79 % and
-/// 78 % when this was written), and lowers the fitted sole where the hidden relief does (first
-/// head and hallux) against where it raises it (the lateral heads).
+/// The personal relief names nothing, closes at least 80 % of the gap to the truth over the
+/// whole stance's held-out frames and from foot flat to heel rise (20-75 % of stance; 99 % and
+/// 98 % when this was written: 1.62 -> 0.93 kPa against the truth's 0.92), and lowers the
+/// fitted sole where the hidden relief does (first head and hallux, by 2 mm: -2.1 and -2.5 mm
+/// fitted) against where it raises it (the lateral heads, 1.5 mm: 1.4 fitted).
 #[test]
 fn a_personal_relief_fits_a_foot_that_is_not_the_parametric_one() {
     let (case, relief) = case(vec![]);
@@ -87,13 +88,13 @@ fn a_personal_relief_fits_a_foot_that_is_not_the_parametric_one() {
     );
     assert!(g > 1.5 * truth, "generic {g} vs truth {truth}");
     let closed = (g - p.rmse_held_out_kpa) / (g - truth);
-    assert!(closed > 0.5, "held-out gap closed {closed}");
+    assert!(closed > 0.8, "held-out gap closed {closed}");
     assert!(
         mid_generic > 1.5 * mid_truth,
         "generic {mid_generic} vs truth {mid_truth}"
     );
     let closed = (mid_generic - mid_personal) / (mid_generic - mid_truth);
-    assert!(closed > 0.5, "mid-stance gap closed {closed}");
+    assert!(closed > 0.8, "mid-stance gap closed {closed}");
     assert!(d.steps.is_empty(), "named {:?}", personal.named());
     assert!(
         lateral > head + 5e-4 && lateral > hallux + 5e-4,
@@ -102,9 +103,9 @@ fn a_personal_relief_fits_a_foot_that_is_not_the_parametric_one() {
 }
 
 /// A hidden sensor blur on that foot is still named first on the personal sole: the static
-/// relief does not take up a per-frame spread. (A second, spurious thickness-stiffness follows
-/// it when this was written: the relief refitted after the blur leaves a residual that the
-/// thickness law takes up.)
+/// relief does not take up a per-frame spread. (Named alone when this was written, final 1.07
+/// against the truth's 1.05 kPa; an earlier relief fit left a residual that a spurious
+/// thickness-stiffness took up after the blur.)
 #[test]
 fn an_effect_on_a_personal_foot_is_still_named() {
     let (case, relief) = case(vec![Effect::SensorBlur]);
