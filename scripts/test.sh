@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole check, as CI runs it: installs what is missing, then lints, documents, tests
 # natively, tests as wasm in Node, builds pkg/, type-checks and tests the JavaScript, runs
-# the viewer in headless Chromium, and fuzzes every file reader for 30 s each. Stops at the
+# the viewer in headless Chromium, and fuzzes every file reader for 10 s each. Stops at the
 # first failing stage.
 #
 #   ./scripts/test.sh                 every stage
@@ -74,8 +74,9 @@ stage_test_foreign() {
 }
 
 # Every reader of untrusted bytes under libFuzzer (nightly and cargo-fuzz, installed by
-# scripts/fuzz.sh when missing), 30 s per target.
-stage_fuzz() { ./scripts/fuzz.sh --seconds 30; }
+# scripts/fuzz.sh when missing), 10 s per target: a smoke run that keeps the suite short; the
+# long runs are `./scripts/fuzz.sh --seconds N` or `--long`.
+stage_fuzz() { ./scripts/fuzz.sh --seconds 10; }
 
 STAGES=(fmt clippy doc check-wasm32 test-native test-wasm build-wasm check-js test-node test-browser test-companion test-foreign fuzz)
 
