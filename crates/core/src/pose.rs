@@ -89,6 +89,12 @@ impl Pose {
         self.orientation.normalize() * p + self.position_m
     }
 
+    /// Segment-frame position of a lab point, m: the inverse of [`Pose::transform_point`].
+    #[must_use]
+    pub fn local_point(&self, p: DVec3) -> DVec3 {
+        self.orientation.normalize().inverse() * (p - self.position_m)
+    }
+
     /// Lab velocity of the material point now at lab position `p`, m/s.
     #[must_use]
     pub fn point_velocity(&self, p: DVec3) -> DVec3 {
@@ -196,6 +202,18 @@ mod tests {
         let fd = (lab(&advance(h)) - lab(&advance(-h))) / (2.0 * h);
         let v = now.point_velocity(lab(&now));
         assert!((fd - v).length() < 1e-6, "{fd} vs {v}");
+    }
+
+    /// `local_point` undoes `transform_point` to 1e-15 m (a turned and shifted pose).
+    #[test]
+    fn local_point_inverts_transform_point() {
+        let pose = Pose::at_rest(
+            DVec3::new(0.1, -0.2, 0.05),
+            DQuat::from_rotation_y(0.3) * DQuat::from_rotation_z(-1.1),
+        );
+        let p = DVec3::new(0.25, 0.01, -0.02);
+        let back = pose.local_point(pose.transform_point(p));
+        assert!((back - p).length() < 1e-15, "{back} vs {p}");
     }
 
     #[test]

@@ -343,11 +343,12 @@ fn unreachable_centre_of_pressure_matches_force_and_is_smooth() {
 }
 
 /// A heel-raised foot (push-off: pitched 17 deg onto its forefoot, the toes turned back flat at
-/// the MTP hinge) whose marker pose is 1 deg off in pitch: about the centre of pressure, the solved pose differs from the marker pose by
-/// a turn about the horizontal axis through the measured centre of pressure on the ground plus
-/// a vertical shift, so the sole point that the markers put over the centre of pressure stays
-/// over it; about the foot origin, the origin's horizontal position is kept exactly and that
-/// sole point moves by about the correction times the origin's height (0.9 mm).
+/// the MTP hinge) whose marker pose is 1 deg off in pitch. About the centre of pressure, the
+/// solved pose differs from the marker pose by a turn about the horizontal axis through the
+/// measured centre of pressure on the ground plus a vertical shift, so the sole point that the
+/// markers put over the centre of pressure stays over it; about the foot origin, the origin's
+/// horizontal position is kept exactly and that sole point moves by about the correction times
+/// the origin's height (0.9 mm).
 #[test]
 fn tilts_turn_about_the_chosen_pivot() {
     let sole = sole(Side::Right);
@@ -431,8 +432,8 @@ fn tilts_turn_about_the_chosen_pivot() {
     let about_origin = solve(TiltPivot::FootOrigin);
     for (k, f) in frames.iter().enumerate() {
         // The sole point the markers put on the ground under the centre of pressure.
-        let under = f.start.orientation.inverse() * (f.cop_m.extend(0.0) - f.start.position_m);
-        let at = |p: &Pose| p.position_m + p.orientation * under;
+        let under = f.start.local_point(f.cop_m.extend(0.0));
+        let at = |p: &Pose| p.transform_point(under);
         let kept = at(&about_cop.kinematics[k].foot).truncate() - f.cop_m;
         assert!(
             kept.length() < 1e-9,

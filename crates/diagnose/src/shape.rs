@@ -36,7 +36,9 @@ use stancelab_compare::MapSeries;
 use stancelab_core::geometry::sole::{ring_contains, ring_distance};
 use stancelab_core::geometry::{ReliefMap, Segment, SoleMesh};
 use stancelab_core::raster::time_bracket;
-use stancelab_pipeline::{ModelConfig, Param, Simulation, DEFAULT_STIFFNESS_PA_PER_M};
+use stancelab_pipeline::{
+    ModelConfig, Param, PreparedTrial, Simulation, DEFAULT_STIFFNESS_PA_PER_M,
+};
 
 use crate::cache::Forward;
 use crate::calibrate::{fit, starts_for, Calibration};
@@ -252,7 +254,13 @@ fn refine_relief(
     let mut best = sse(&forward.maps(&model, frames)?);
     for _ in 0..passes {
         let simulation = forward.simulation(&model)?;
-        let cells = frame_cells(forward, objective, &simulation, (&sole, &segments), &relief);
+        let cells = frame_cells(
+            prepared,
+            objective,
+            &simulation,
+            (&sole, &segments),
+            &relief,
+        );
         let step = relief_step(&cells, &relief, k);
         let mut kept = false;
         for alpha in [1.0, 0.5, 0.25] {
@@ -345,13 +353,12 @@ impl FrameCells {
 /// The loaded cells of every fitted frame, carried into the sole frame through their segment's
 /// solved pose ([`refine_relief`]).
 fn frame_cells(
-    forward: &Forward<'_>,
+    prepared: &PreparedTrial,
     objective: &Objective,
     simulation: &Simulation,
     (sole, segments): (&SoleMesh, &[Option<Segment>]),
     relief: &ReliefMap,
 ) -> Vec<FrameCells> {
-    let prepared = forward.prepared();
     let (measured, grid) = (prepared.measured(), prepared.grid());
     let cells = measured.rows * measured.cols;
     let hinge = sole.hinge();
@@ -361,9 +368,6 @@ fn frame_cells(
                 .max_by(|a, b| a.1.total_cmp(&b.1))
                 .and_then(|(n, _)| segments.get(*n).copied().flatten())
         })
-    };
-    let to_local = |pose: &stancelab_core::pose::Pose, p: DVec3| {
-        pose.orientation.normalize().inverse() * (p - pose.position_m)
     };
     let result = &simulation.result;
     let mut out = Vec::new();
@@ -400,11 +404,11 @@ fn frame_cells(
             }
             let lab = grid.to_lab(measured.cell_centre_m(c));
             let ground = lab.extend(0.0);
-            let on_foot = to_local(&poses.foot, ground);
+            let on_foot = poses.foot.local_point(ground);
             let q = if segment_at(on_foot) == Some(Segment::Foot) {
                 on_foot
             } else {
-                let on_toes = to_local(&poses.toes, ground);
+                let on_toes = poses.toes.local_point(ground);
                 if segment_at(on_toes) == Some(Segment::Toes) {
                     on_toes
                 } else {

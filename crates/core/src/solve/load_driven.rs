@@ -62,10 +62,9 @@ pub struct LoadDrivenOptions {
 pub enum TiltPivot {
     /// The measured centre of pressure on the ground (the last one measured under a load of at
     /// least `low_load_n`; the foot's origin before the first, and when the sole's plan does not
-    /// reach over it): the correction tilts
-    /// the foot about where it loads the ground, so the loaded region does not slide across
-    /// the plate. The foot's horizontal position moves by the correction times the origin's
-    /// height.
+    /// reach over it): the correction tilts the foot about where it loads the ground, so the
+    /// loaded region does not slide across the plate. The foot's horizontal position moves by
+    /// the correction times the origin's height.
     #[default]
     CentreOfPressure,
     /// The foot's origin (the heel, from the markers): its measured horizontal position is kept
@@ -442,8 +441,7 @@ fn plan_box(elements: &ContactElements) -> (DVec2, DVec2) {
 /// the foot's origin, so that a centre of pressure the foot cannot reach does not swing the
 /// foot towards it.
 fn ground_pivot(foot: &Pose, cop: DVec2, (lo, hi): (DVec2, DVec2)) -> DVec3 {
-    let local = foot.orientation.normalize().inverse() * (cop.extend(0.0) - foot.position_m);
-    let p = local.truncate();
+    let p = foot.local_point(cop.extend(0.0)).truncate();
     if p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y {
         cop.extend(0.0)
     } else {
