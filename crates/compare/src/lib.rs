@@ -10,7 +10,8 @@
 //! 2. Registration: a [`FootFrame`] (origin at the projected calcaneus, anterior towards the middle of the
 //!    metatarsal heads; Figure 3b) from markers, or from the footprint ([`register_from_footprint`]);
 //!    when a recording does not say which foot, [`side_evidence`] reads it from the footprint's arch,
-//!    an insole's toe box and the hallux, each cue a vote or an abstention, and takes the majority.
+//!    an insole's toe box and the hallux, each cue a vote or an abstention, and takes the majority;
+//!    [`artefact_lines`] finds the straight one-cell-wide runs a sensor trace makes and a foot cannot.
 //! 3. Masks: [`RegionMasks`] split the sensor grid into hind-, mid- and forefoot by landmark projection
 //!    (Figure 3a) and into ten fine regions.
 //! 4. Metrics: [`Comparison::run`] gives per instant and area the peak pressure error (% of the maximal
@@ -28,6 +29,7 @@
 //!
 //! Pure Rust, no I/O; builds for `wasm32-unknown-unknown`.
 
+mod artefacts;
 mod error;
 mod foot_frame;
 mod footprints;
@@ -43,6 +45,7 @@ mod side;
 mod stance;
 mod study;
 
+pub use artefacts::{artefact_lines, LineDirection, SensorLine, MIN_ARTEFACT_LINE_M};
 pub use error::CompareError;
 pub use foot_frame::{FootDimensions, FootFrame};
 pub use footprints::{

@@ -285,10 +285,11 @@ pub fn prepare(trial: &Trial, options: &PrepareOptions) -> Result<PreparedTrial,
     steps::check_window_size(&window, full.cells(), options.max_prepared_values)?;
     let first_frame = window.start;
     let keep = footprint.region.as_ref().map(|r| r.cells.as_slice());
-    let rec = full.window(window, keep).at("pressure recording 0")?;
-    let measured = MapSeries::from_measured(&rec).at("pressure recording 0")?;
-    let total = rec.total_force_series_n().at("total load")?;
+    let mut rec = full.window(window, keep).at("pressure recording 0")?;
     let stance = steps::in_window(&footprint.stance, first_frame);
+    let mut notes = Vec::new();
+    let measured = steps::without_artefact_lines(&mut rec, &stance, &mut notes)?;
+    let total = rec.total_force_series_n().at("total load")?;
     let several_feet = footprint.region.is_some();
     let times_s: Vec<f64> = (0..measured.frame_count())
         .map(|f| measured.time_s(f))
@@ -298,7 +299,6 @@ pub fn prepare(trial: &Trial, options: &PrepareOptions) -> Result<PreparedTrial,
         rec: &rec,
         measured: &measured,
     };
-    let mut notes = Vec::new();
     let (side, side_evidence) = match options.side {
         Some(side) => (side, steps::side_set(side, &recording, &stance, &mut notes)),
         None => steps::side(trial, &recording, &stance, several_feet, &mut notes),

@@ -4,10 +4,10 @@
 
 use glam::{DQuat, DVec2, DVec3};
 use stancelab_compare::{
-    area_force_series_n, detect_instants, find_footprints, foot_frame_from_markers,
+    area_force_series_n, artefact_lines, detect_instants, find_footprints, foot_frame_from_markers,
     foot_marker_height_m, lab_to_grid_m, register_from_footprint, side_evidence, Area,
-    FloorLandmarks, FootDimensions, FootFrame, Footprint, InstantInputs, MapSeries, RegionMasks,
-    SideEvidence, StanceInstants, StanceInterval, StanceThresholds, Subarea,
+    FloorLandmarks, FootDimensions, FootFrame, Footprint, InstantInputs, LineDirection, MapSeries,
+    RegionMasks, SideEvidence, StanceInstants, StanceInterval, StanceThresholds, Subarea,
 };
 use stancelab_core::geometry::{ContactElements, Side, SoleMesh, SoleParams};
 use stancelab_core::solve::LoadFrame;
@@ -115,6 +115,46 @@ pub(crate) fn in_window(stance: &StanceInterval, first_frame: usize) -> StanceIn
         end: stance.end - first_frame,
         ..*stance
     }
+}
+
+/// Step 1b: the maps of the stance's frames, without the straight one-cell-wide lines a sensor
+/// trace lights and a foot cannot (`compare::artefact_lines`): their cells are masked out of
+/// `rec` (no sensor, no load), so neither the footprint, the loads read from the maps nor any
+/// comparison sees them, and a note says which they were.
+pub(crate) fn without_artefact_lines(
+    rec: &mut MeasuredPressure,
+    stance: &StanceInterval,
+    notes: &mut Vec<String>,
+) -> Result<MapSeries, PipelineError> {
+    let measured = MapSeries::from_measured(rec).at("pressure recording 0")?;
+    let lines = artefact_lines(&measured, stance).at("sensor artefact lines")?;
+    if lines.is_empty() {
+        return Ok(measured);
+    }
+    let cells: Vec<usize> = lines.iter().flat_map(|l| l.cells(rec.cols)).collect();
+    let which: Vec<String> = lines
+        .iter()
+        .map(|l| {
+            let (along, across) = match l.direction {
+                LineDirection::Column => ("column", "rows"),
+                LineDirection::Row => ("row", "columns"),
+            };
+            format!(
+                "{along} {} {across} {}-{}",
+                l.index,
+                l.first,
+                l.first + l.len - 1
+            )
+        })
+        .collect();
+    notes.push(format!(
+        "{} cells left out as sensor artefacts (0-based grid indices: {}): each a straight run one \
+         cell wide with nothing loaded on either side, which a sensor trace makes and a foot cannot",
+        cells.len(),
+        which.join("; ")
+    ));
+    rec.mask_cells(&cells);
+    MapSeries::from_measured(rec).at("pressure recording 0")
 }
 
 /// Step 2: the side: the subject's or the recording's, else the majority of the footprint's

@@ -286,6 +286,23 @@ impl MeasuredPressure {
         })
     }
 
+    /// Masks out `cells` (row-major indices; those past the grid are ignored): they become "no
+    /// sensor" and read 0 Pa in every frame, as the Conventions say of masked cells.
+    pub fn mask_cells(&mut self, cells: &[usize]) {
+        let n = self.cells();
+        let cells: Vec<usize> = cells.iter().copied().filter(|&c| c < n).collect();
+        for &c in &cells {
+            if let Some(m) = self.mask.get_mut(c) {
+                *m = false;
+            }
+        }
+        for frame in self.frames_pa.chunks_exact_mut(n.max(1)) {
+            for &c in &cells {
+                frame[c] = 0.0;
+            }
+        }
+    }
+
     fn checked_frame(&self, frame: usize) -> Result<&[f32], TrialError> {
         self.frame(frame).ok_or(TrialError::FrameOutOfRange {
             frame,
