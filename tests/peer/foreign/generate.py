@@ -44,6 +44,9 @@ RATE_HZ = 100.0
 GRID_H = 1.0e-3  # tissue grid spacing, m
 THRESHOLD_KPA = 5.0
 PAD_FRAMES = 8  # unloaded frames before and after the stance
+# The plantar skin bends over the metatarsal heads instead of tearing open at the toe segment's
+# edge: the MTP rotation grows smoothly from 0 to all of it over this distance into the segment.
+TOE_BEND_M = 0.010
 
 EFFECTS = [
     "damping",
@@ -245,6 +248,8 @@ class Foot:
         # between the heads and the toe sulcus bends with the toes)
         seg = (X - (heads[4][0] + 0.025 * L)) * nrm[0] + (Y - heads[4][1]) * nrm[1]
         self.toe_segment = M & (seg > 0)
+        self.toe_bend = np.where(self.toe_segment, np.clip(seg / TOE_BEND_M, 0.0, 1.0), 0.0)
+        self.toe_bend = self.toe_bend**2 * (3.0 - 2.0 * self.toe_bend)  # smoothstep
         ff_back = (X - (heads[4][0] - 0.06 * L)) * nrm[0] + (Y - heads[4][1]) * nrm[1]
         self.forefoot = M & (ff_back > 0) & ~self.toe
         self.hind = M & (sN < 0.3)
@@ -456,8 +461,17 @@ class Trial:
         if extra_toe and "toe-flexion" in self.effects:
             mtp = mtp + self.effects["toe-flexion"]["extra_mtp_rad"]
         if mtp != 0.0:
-            R = rot_axis(f.hinge_axis, -mtp)  # dorsiflexion lifts the toes
-            T = (P - f.hinge_point) @ R.T + f.hinge_point
+            # dorsiflexion lifts the toes: each point turns by its share of -mtp about the hinge
+            # (Rodrigues' formula per point), all of it beyond the bend, none behind the segment
+            k = f.hinge_axis / np.linalg.norm(f.hinge_axis)
+            a = (-mtp * f.toe_bend)[..., None]
+            v = P - f.hinge_point
+            T = (
+                v * np.cos(a)
+                + np.cross(k, v) * np.sin(a)
+                + k * (v @ k)[..., None] * (1.0 - np.cos(a))
+                + f.hinge_point
+            )
             P = np.where(f.toe_segment[..., None], T, P)
         if offset and "geometry-offset" in self.effects:
             g = self.effects["geometry-offset"]
