@@ -344,6 +344,10 @@ export function mountDiagnosePanel(container, { getTrialBytes, onModel }) {
       : named.length > 0
         ? `Named: ${named.join(', ')}. Held-out RMSE ${fmt(d.base.rmse_held_out_kpa)} -> ${fmt(d.final_calibration.rmse_held_out_kpa)} kPa.`
         : `Nothing named. Held-out RMSE ${fmt(d.base.rmse_held_out_kpa)} kPa.`;
+    const withdrawn = (d.withdrawn ?? []).map((/** @type {any} */ w) => EFFECT_WORDS[w.effect] ?? w.effect);
+    if (withdrawn.length > 0) {
+      status.textContent += ` Named on the generic sole, not again on the foot's own shape (withdrawn): ${withdrawn.join(', ')}.`;
+    }
     if (d.unexplained) status.textContent += ` Unexplained: ${d.unexplained.summary}.`;
     results.append(soleSection(d, maps.outline, maps.personalOutline ?? null));
     d.steps.forEach((/** @type {any} */ step, /** @type {number} */ i) => {

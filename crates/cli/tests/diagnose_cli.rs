@@ -258,6 +258,14 @@ fn diagnose_names_damping() {
     );
     assert!(v["naming_rule"].is_string());
     assert!(v.get("unexplained").is_some());
+    // How the noise follows the frame's peak, and the effects withdrawn on the personal sole.
+    let model = &v["data_noise"]["frame_model"];
+    assert!(
+        model["constant_kpa"].as_f64().unwrap() >= 0.0
+            && model["fraction_of_frame_peak"].as_f64().unwrap() >= 0.0,
+        "{model}"
+    );
+    assert!(v["withdrawn"].is_array());
     assert!(v["steps"][0]["evidence"]["refits"][0]["p_value"].is_number());
 }
 

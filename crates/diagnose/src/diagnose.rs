@@ -39,11 +39,11 @@ use crate::calibrate::{
 use crate::cluster::{cluster_test, ClusterOptions, ClusterTest, Field};
 use crate::error::DiagnoseError;
 use crate::lm::LmOptions;
-use crate::noise::{data_noise, explained_share, sign_flip_p, DataNoise};
+use crate::noise::{data_noise, expected_square_pa2, explained_share, sign_flip_p, DataNoise};
 use crate::objective::Objective;
 use crate::outline::{fit_outline, OutlineFit};
 use crate::params::{Effect, Param};
-use crate::shape::{fit_shape, ShapeOptions};
+use crate::shape::{fit_shape, touch_up_relief, ShapeOptions};
 use crate::signatures::{signatures, Signatures, CEILING_EVIDENT_READINGS};
 
 /// Settings of [`diagnose`].
@@ -209,12 +209,13 @@ pub struct Unexplained {
     pub noise_floor_kpa: f64,
     /// RMSE over floor.
     pub ratio_to_floor: f64,
-    /// Seed 000 subarea (hindfoot, midfoot, forefoot, other) with the largest residual RMSE
-    /// over the stance.
+    /// Seed 000 subarea (hindfoot, midfoot, forefoot, other) whose residual mean square over
+    /// the stance is furthest above the noise's own there (at each frame's SD).
     pub region: String,
     /// Its residual RMSE, kPa.
     pub region_rmse_kpa: f64,
-    /// The tenth of the stance with the largest residual RMSE: its start and end, % of stance.
+    /// The tenth of the stance whose residual mean square is furthest above the noise's own:
+    /// its start and end, % of stance.
     pub stance_percent: [f64; 2],
     /// Its first and last measured frame.
     pub frames: [usize; 2],
@@ -226,6 +227,25 @@ pub struct Unexplained {
     pub clusters: Vec<crate::cluster::Cluster>,
     /// One line for a reader.
     pub summary: String,
+}
+
+/// An effect named on the parametric sole and not named again on the personal one: the personal
+/// relief is fitted without the effects named before it, and the search starts again from it,
+/// so each of them has to pass the naming rule again against the foot's own shape; the misfit
+/// it had taken up on the parametric sole was the sole's.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Withdrawal {
+    /// The effect.
+    pub effect: Effect,
+    /// Its parameters when it was named on the parametric sole.
+    pub parameters_when_named: std::collections::BTreeMap<String, Estimate>,
+    /// Held-out RMSE before and after it when it was named, kPa.
+    pub error_before: f64,
+    /// As above, after.
+    pub error_after: f64,
+    /// Its screening on the personal sole at the search's last step (gain, sign-flip p and
+    /// explained share against the final model), when it was screened there.
+    pub on_personal_sole: Option<Candidate>,
 }
 
 /// One named effect.
@@ -264,6 +284,9 @@ pub struct Diagnosis {
     pub outline: Option<OutlineFit>,
     /// Effects named, in order.
     pub steps: Vec<Step>,
+    /// Effects named on the parametric sole that the personal sole explained as well, in the
+    /// order they were withdrawn ([`Withdrawal`]); they are in neither `steps` nor the model.
+    pub withdrawn: Vec<Withdrawal>,
     /// The last step's test and candidates (why the workflow stopped).
     pub stop: Evidence,
     /// The final calibrated model.
@@ -599,6 +622,14 @@ fn accepted(
     }
 }
 
+/// Node-by-node relief passes a finalist is judged with when a personal relief is in the model
+/// (`shape::touch_up_relief`).
+pub const FINALIST_RELIEF_PASSES: usize = 2;
+
+/// Node-by-node relief passes the relief is refined by with a newly named effect in
+/// (`shape::touch_up_relief`).
+pub const NAMED_RELIEF_PASSES: usize = 4;
+
 /// [`diagnose`], calling `progress` before the base fit and each candidate.
 ///
 /// # Errors
@@ -623,7 +654,8 @@ pub fn diagnose_with_progress(
     let base = calibrate_base(&forward, &objective, model, options, progress)?;
     let mut shapes = Shapes::default();
     let mut current = base.clone();
-    let mut steps = Vec::new();
+    let mut steps: Vec<Step> = Vec::new();
+    let mut pending: Vec<Step> = Vec::new();
     loop {
         let (mut ev, significant, _) = evidence(
             &forward,
@@ -653,27 +685,14 @@ pub fn diagnose_with_progress(
         } else {
             Vec::new()
         };
-        let refits = refit_all(&forward, &objective, &current, &finalists, options)?;
-        ev.refits = finalists
-            .iter()
-            .zip(&refits)
-            .map(|(c, r)| Refit {
-                effect: c.effect,
-                rmse_held_out_kpa: r.rmse_held_out_kpa,
-                rmse_fit_kpa: r.rmse_fit_kpa,
-                relative_gain: 1.0 - r.rmse_held_out_kpa / current.rmse_held_out_kpa.max(1e-12),
-                p_value: sign_flip_p(
-                    &current.held_out_block_sse_kpa2,
-                    &r.held_out_block_sse_kpa2,
-                    options.seed,
-                ),
-                explained_share: explained_share(
-                    current.rmse_held_out_kpa,
-                    r.rmse_held_out_kpa,
-                    noise.floor_kpa,
-                ),
-            })
-            .collect();
+        let (refits, judged) = judge(
+            (&forward, &objective, options),
+            &current,
+            &finalists,
+            shapes.relief_kept,
+            noise.floor_kpa,
+        )?;
+        ev.refits = judged;
         let chosen = finalists
             .iter()
             .zip(refits)
@@ -691,7 +710,14 @@ pub fn diagnose_with_progress(
             let above = current.rmse_held_out_kpa > options.floor_factor * noise.floor_kpa;
             if options.sole == SoleShape::Personalised && above {
                 let shared = (&forward, &objective, options);
-                if let Some(shaped) = shapes.next(shared, &current, progress)? {
+                let named: Vec<Effect> = steps.iter().map(|s| s.effect).collect();
+                if let Some(shaped) = shapes.next(shared, &current, &named, progress)? {
+                    if shapes.restarted {
+                        // The relief was fitted without the effects named so far: they are
+                        // named again only if they pass again on it.
+                        shapes.restarted = false;
+                        pending.append(&mut steps);
+                    }
                     current = shaped;
                     continue;
                 }
@@ -709,6 +735,7 @@ pub fn diagnose_with_progress(
                 data_noise: noise,
                 unexplained,
                 steps,
+                withdrawn: withdrawals(pending, &ev),
                 stop: ev,
                 final_model: current.model.clone(),
                 final_calibration: current,
@@ -718,13 +745,16 @@ pub fn diagnose_with_progress(
                 simulations: forward.simulations(),
             });
         };
-        // The relief was fitted without the named effect and may have taken up part of it:
-        // refit it with the effect in (the effect's parameters refitted with k on it).
-        let next = if shapes.relief_kept {
-            reshape(&forward, &objective, next, options)?
-        } else {
-            next
-        };
+        // The relief was fitted without the named effect and may have taken up more of it
+        // than two passes give back: refine it further with the effect in.
+        let next = touch_up_relief(
+            &forward,
+            &objective,
+            &next,
+            NAMED_RELIEF_PASSES,
+            &options.calibrate.lm,
+        )?;
+        pending.retain(|p| p.effect != best.effect);
         steps.push(Step {
             effect: best.effect,
             parameters: next.parameters.clone(),
@@ -736,6 +766,74 @@ pub fn diagnose_with_progress(
     }
 }
 
+/// The finalists' full refits ([`refit_all`]) and their figures against `current` under the
+/// naming rule (`floor_kpa`: the data's noise floor). With a personal relief in
+/// (`relief_kept`), each is judged with the relief touched up with it in
+/// ([`FINALIST_RELIEF_PASSES`] node passes, its parameters and k refitted on them): the relief
+/// was fitted without it and may have taken up part of it.
+fn judge(
+    (forward, objective, options): (&Forward<'_>, &Objective, &DiagnoseOptions),
+    current: &Calibration,
+    finalists: &[Candidate],
+    relief_kept: bool,
+    floor_kpa: f64,
+) -> Result<(Vec<Calibration>, Vec<Refit>), DiagnoseError> {
+    let refits = refit_all(forward, objective, current, finalists, options)?;
+    let refits = if relief_kept {
+        par_map(forward, &refits, |forward, r| {
+            touch_up_relief(
+                forward,
+                objective,
+                r,
+                FINALIST_RELIEF_PASSES,
+                &options.calibrate.lm,
+            )
+        })?
+    } else {
+        refits
+    };
+    let judged = finalists
+        .iter()
+        .zip(&refits)
+        .map(|(c, r)| Refit {
+            effect: c.effect,
+            rmse_held_out_kpa: r.rmse_held_out_kpa,
+            rmse_fit_kpa: r.rmse_fit_kpa,
+            relative_gain: 1.0 - r.rmse_held_out_kpa / current.rmse_held_out_kpa.max(1e-12),
+            p_value: sign_flip_p(
+                &current.held_out_block_sse_kpa2,
+                &r.held_out_block_sse_kpa2,
+                options.seed,
+            ),
+            explained_share: explained_share(
+                current.rmse_held_out_kpa,
+                r.rmse_held_out_kpa,
+                floor_kpa,
+            ),
+        })
+        .collect();
+    Ok((refits, judged))
+}
+
+/// The effects `pending` (named on the parametric sole, not named again on the personal one)
+/// as withdrawals, with their screening in the last step's evidence `ev`.
+fn withdrawals(pending: Vec<Step>, ev: &Evidence) -> Vec<Withdrawal> {
+    pending
+        .into_iter()
+        .map(|step| Withdrawal {
+            effect: step.effect,
+            on_personal_sole: ev
+                .candidates
+                .iter()
+                .find(|c| c.effect == step.effect)
+                .cloned(),
+            parameters_when_named: step.parameters,
+            error_before: step.error_before,
+            error_after: step.error_after,
+        })
+        .collect()
+}
+
 /// The personal shapes tried when the catalogue explains nothing above the floor, each once:
 /// first the outline (the plan, measured from the footprint), then the relief.
 #[derive(Default)]
@@ -745,6 +843,8 @@ struct Shapes {
     /// Set when a relief was fitted.
     personalised: Option<Calibration>,
     relief_kept: bool,
+    /// Set when the relief kept was fitted without the effects named before it.
+    restarted: bool,
 }
 
 impl Shapes {
@@ -752,10 +852,16 @@ impl Shapes {
     /// search resumes from it), `None` when no shape is left to try or none helped. A shape can
     /// fit the fitted frames' push-off and not hold between, so the held-out frames judge it
     /// as they judge an effect.
+    ///
+    /// The relief is fitted without the effects `named` so far (they are taken out and `k`
+    /// and the rest refitted first): a relief fitted with them in keeps them whether the
+    /// foot's shape explains them or not. It is kept when it lowers the held-out error of
+    /// `current` (with them), and then [`Shapes::restarted`] is set.
     fn next(
         &mut self,
         (forward, objective, options): (&Forward<'_>, &Objective, &DiagnoseOptions),
         current: &Calibration,
+        named: &[Effect],
         progress: &mut dyn FnMut(&Progress),
     ) -> Result<Option<Calibration>, DiagnoseError> {
         if !self.outline_tried {
@@ -771,7 +877,30 @@ impl Shapes {
             }
         }
         if self.personalised.is_none() {
-            self.personalised = personal_sole(forward, objective, current, options, progress)?;
+            let bare = if named.is_empty() {
+                current.clone()
+            } else {
+                let mut model = current.model.clone();
+                for e in named {
+                    e.remove(&mut model);
+                }
+                let effects: Vec<Effect> = current
+                    .effects
+                    .iter()
+                    .copied()
+                    .filter(|e| !named.contains(e))
+                    .collect();
+                let starts = starts_for(&model, &effects, objective.max_measured_pa);
+                fit(
+                    forward,
+                    objective,
+                    &model,
+                    &effects,
+                    &starts,
+                    &options.calibrate.lm,
+                )?
+            };
+            self.personalised = personal_sole(forward, objective, &bare, options, progress)?;
             let held = current.rmse_held_out_kpa;
             if let Some(shaped) = self
                 .personalised
@@ -779,6 +908,7 @@ impl Shapes {
                 .filter(|s| s.rmse_held_out_kpa < held)
             {
                 self.relief_kept = true;
+                self.restarted = !named.is_empty();
                 return Ok(Some(shaped.clone()));
             }
         }
@@ -917,40 +1047,44 @@ fn unexplained(
         _ => 3,
     };
     let tenth = |k: usize| (10 * k / frames.len().max(1)).min(9);
-    // [region][tenth] sums of r^2, r and counts over the support cells.
-    let mut acc = [[(0.0f64, 0.0f64, 0usize); 10]; 4];
+    // [region][tenth] sums of r^2, r, counts and the noise's own expected r^2 (the floor's
+    // terms, at each frame's SD) over the support cells, kPa.
+    let mut acc = [[(0.0f64, 0.0f64, 0usize, 0.0f64); 10]; 4];
     for (k, frame) in values.chunks_exact(n.max(1)).enumerate() {
+        let f = frames.get(k).copied().unwrap_or(0);
+        let sigma = noise.frame_sd_pa.get(f).copied().unwrap_or(0.0);
         for &i in &objective.cells {
             let r = frame.get(i).copied().unwrap_or(0.0);
+            let m = measured.frames_pa.get(f * n + i).copied().unwrap_or(0.0);
             let a = &mut acc[slot(i)][tenth(k)];
             a.0 += r * r;
             a.1 += r;
             a.2 += 1;
+            a.3 += expected_square_pa2(m, sigma, objective.threshold_pa) * 1e-6;
         }
     }
     let rms = |ss: f64, c: usize| (ss / c.max(1) as f64).sqrt();
-    let by_region: Vec<f64> = acc
-        .iter()
-        .map(|row| {
-            let (ss, c) = row.iter().fold((0.0, 0), |(s, n), a| (s + a.0, n + a.2));
-            rms(ss, c)
-        })
+    // Where: the region and the stance tenth whose mean square is furthest over the noise's own
+    // there (push-off's larger noise is not a misfit).
+    let sums = |cells: &mut dyn Iterator<Item = &(f64, f64, usize, f64)>| {
+        cells.fold((0.0, 0, 0.0), |(s, n, e), a| (s + a.0, n + a.2, e + a.3))
+    };
+    let region_sums: Vec<(f64, usize, f64)> = acc.iter().map(|row| sums(&mut row.iter())).collect();
+    let tenth_sums: Vec<(f64, usize, f64)> = (0..10)
+        .map(|t| sums(&mut acc.iter().map(|row| &row[t])))
         .collect();
-    let by_tenth: Vec<f64> = (0..10)
-        .map(|t| {
-            let (ss, c) = acc
-                .iter()
-                .fold((0.0, 0), |(s, n), row| (s + row[t].0, n + row[t].2));
-            rms(ss, c)
-        })
-        .collect();
-    let argmax = |v: &[f64]| {
+    let by_region: Vec<f64> = region_sums.iter().map(|&(ss, c, _)| rms(ss, c)).collect();
+    let by_tenth: Vec<f64> = tenth_sums.iter().map(|&(ss, c, _)| rms(ss, c)).collect();
+    let argmax_excess = |v: &[(f64, usize, f64)]| {
         v.iter()
             .enumerate()
-            .max_by(|a, b| a.1.total_cmp(b.1))
+            .max_by(|a, b| {
+                let excess = |x: &(f64, usize, f64)| (x.0 - x.2) / x.1.max(1) as f64;
+                excess(a.1).total_cmp(&excess(b.1))
+            })
             .map_or(0, |(i, _)| i)
     };
-    let (region, t) = (argmax(&by_region), argmax(&by_tenth));
+    let (region, t) = (argmax_excess(&region_sums), argmax_excess(&tenth_sums));
     let cross = acc[region][t];
     let in_tenth: Vec<usize> = (0..frames.len()).filter(|&k| tenth(k) == t).collect();
     let first = in_tenth
@@ -966,7 +1100,7 @@ fn unexplained(
     let mean = cross.1 / cross.2.max(1) as f64;
     let summary = format!(
         "held-out RMSE {:.2} kPa is {:.1}x the noise floor {:.2} kPa and no catalogue effect explains it; \
-         largest residual in the {} ({:.1} kPa RMSE) and at {}-{} % of stance ({:.1} kPa), where the \
+         furthest above the noise in the {} ({:.1} kPa RMSE) and at {}-{} % of stance ({:.1} kPa), where the \
          simulation is {} the measurement by {:.1} kPa on average",
         current.rmse_held_out_kpa,
         ratio,

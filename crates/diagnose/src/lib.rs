@@ -31,7 +31,7 @@ pub use cache::Forward;
 pub use calibrate::{calibrate, CalibrateOptions, Calibration, Estimate, StiffnessStart};
 pub use diagnose::{
     diagnose, diagnose_with_progress, Candidate, DiagnoseOptions, Diagnosis, Evidence, NamingRule,
-    Progress, Refit, SoleShape, Step, Unexplained,
+    Progress, Refit, SoleShape, Step, Unexplained, Withdrawal,
 };
 pub use error::DiagnoseError;
 pub use objective::Objective;

@@ -21,6 +21,20 @@
 //! out), which would shrink the estimate. When the second pass keeps fewer than
 //! [`MIN_DIFFERENCES`] values the first pass's estimate stands.
 //!
+//! # Noise that grows with the load
+//! A sensor's error is often a share of what it reads (resistive and capacitive insoles are
+//! specified in % of reading), so one SD for the whole stance understates the noise at push-off
+//! (peaks 2-3 times mid-stance's) and overstates it at heel strike. The SD is therefore modelled
+//! per frame as `sigma_f^2 = s0^2 + (r q_f)^2`, `q_f` the frame's highest reading: `r = 0` is
+//! the constant SD above. Each frame with at least [`MIN_FRAME_DIFFERENCES`] second-pass
+//! differences centred on it gives its own MAD estimate `v_f` of `sigma_f^2`; `(s0^2, r^2)`
+//! are their weighted least squares (weights `n_f / sigma_f^4`, the inverse variance of a
+//! variance estimate from `n_f` values, from the previous fit, starting from the constant SD),
+//! non-negative, refitted [`MODEL_PASSES`] times, leaving out the frames more than
+//! [`OUTLIER_RATIO`] times their model's SD (heel strike and push-off, where the loading is not
+//! locally cubic and the loading itself leaks into the difference). A constant SD comes back
+//! with `r` near 0; the foreign generator's noise (a share of the frame peak) is followed frame
+//! by frame. With fewer than [`MIN_MODEL_FRAMES`] such frames the constant SD stands.
 //! # Noise floor
 //! The held-out RMSE a perfect model, read through the hard threshold as the reported errors
 //! are ([`crate::Objective::reading_residuals_kpa`]), would leave against the sensor: the root
@@ -56,11 +70,50 @@ pub const EXACT_BLOCKS: usize = 16;
 /// Seeded draws of the sign-flip null for more blocks.
 pub const MONTE_CARLO_DRAWS: usize = 20_000;
 
-/// The noise estimated from the measured maps ([module docs](self)).
+/// Per-frame second differences below which a frame gives no estimate of its own SD.
+pub const MIN_FRAME_DIFFERENCES: usize = 20;
+
+/// Frames with their own SD estimate below which the SD is taken as constant.
+pub const MIN_MODEL_FRAMES: usize = 8;
+
+/// Fits of the per-frame SD model (each from the weights and outliers of the previous one).
+pub const MODEL_PASSES: usize = 4;
+
+/// A frame whose own SD is more than this many times its model's is left out of the next fit.
+pub const OUTLIER_RATIO: f64 = 2.0;
+
+/// The SD of a reading in a frame whose highest reading is `q`: `sqrt(s0^2 + (r q)^2)`
+/// ([module docs](self)).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct FrameNoiseModel {
+    /// The constant part `s0`, kPa.
+    pub constant_kpa: f64,
+    /// The share `r` of the frame's highest reading.
+    pub fraction_of_frame_peak: f64,
+    /// Frames whose own SD estimate the model was fitted to (0: the constant SD alone).
+    pub frames_fitted: usize,
+}
+
+impl FrameNoiseModel {
+    /// The SD of a reading in a frame whose highest reading is `peak_pa`, Pa.
+    #[must_use]
+    pub fn sd_pa(&self, peak_pa: f64) -> f64 {
+        let s0 = self.constant_kpa * 1e3;
+        (s0 * s0 + (self.fraction_of_frame_peak * peak_pa).powi(2)).sqrt()
+    }
+}
+
+/// The noise estimated from the measured maps ([module docs](self)).
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct DataNoise {
-    /// Noise SD per reading, kPa.
+    /// Noise SD per reading, kPa: the root mean square of the frames' SDs over the held-out
+    /// cell-frames with a positive reading (the constant SD when the model has none).
     pub sd_kpa: f64,
+    /// How the SD follows the frame's highest reading.
+    pub frame_model: FrameNoiseModel,
+    /// The SD of each frame of the series, Pa (index = frame; 0 past the frames analysed).
+    #[serde(skip)]
+    pub frame_sd_pa: Vec<f64>,
     /// Held-out RMSE a perfect model would leave, kPa.
     pub floor_kpa: f64,
     /// Temporal second differences the SD was estimated from.
@@ -126,6 +179,95 @@ pub const DIFFERENCE_WEIGHTS: [f64; 5] = [1.0 / 6.0, -4.0 / 6.0, 1.0, -4.0 / 6.0
 /// Variance of the difference over the noise variance, for white noise.
 pub const DIFFERENCE_VARIANCE: f64 = 35.0 / 18.0;
 
+/// The MAD estimate of each frame's noise variance from the differences centred on it (runs of
+/// five consecutive `frames`, every reading of a cell's run above `floor_pa`), Pa^2, with the
+/// number of differences, for the frames with at least [`MIN_FRAME_DIFFERENCES`].
+fn frame_variances(
+    measured: &MapSeries,
+    frames: &[usize],
+    cells: &[usize],
+    floor_pa: f64,
+) -> Vec<(usize, f64, usize)> {
+    let mut out = Vec::new();
+    for w in frames.windows(5) {
+        if w.windows(2).any(|p| p[1] != p[0] + 1) {
+            continue;
+        }
+        let mut d = second_differences(measured, w, cells, floor_pa);
+        if d.len() >= MIN_FRAME_DIFFERENCES {
+            let used = d.len();
+            out.push((w[2], mad_sigma(&mut d).powi(2), used));
+        }
+    }
+    out
+}
+
+/// The highest reading of frame `f`, Pa (0 past the series).
+fn frame_peak_pa(measured: &MapSeries, f: usize) -> f64 {
+    measured
+        .frame(f)
+        .map_or(0.0, |v| v.iter().copied().fold(0.0, f64::max))
+}
+
+/// Fits [`FrameNoiseModel`] to per-frame variance estimates `(frame, v_f, n_f)` from the
+/// constant SD `sigma_pa` ([module docs](self)).
+fn fit_frame_model(
+    measured: &MapSeries,
+    estimates: &[(usize, f64, usize)],
+    sigma_pa: f64,
+) -> FrameNoiseModel {
+    let constant = FrameNoiseModel {
+        constant_kpa: sigma_pa * 1e-3,
+        fraction_of_frame_peak: 0.0,
+        frames_fitted: 0,
+    };
+    if estimates.len() < MIN_MODEL_FRAMES {
+        return constant;
+    }
+    let rows: Vec<(f64, f64, f64)> = estimates
+        .iter()
+        .map(|&(f, v, n)| (frame_peak_pa(measured, f).powi(2), v, n as f64))
+        .collect();
+    let mut model = constant;
+    for _ in 0..MODEL_PASSES {
+        // Weighted least squares of v = a + b x (a = s0^2, b = r^2, x = q^2), a, b >= 0.
+        let (mut sw, mut sx, mut sy, mut sxx, mut sxy, mut used) = (0.0, 0.0, 0.0, 0.0, 0.0, 0);
+        for &(x, v, n) in &rows {
+            let m = model.sd_pa(x.sqrt()).powi(2).max(1e-12);
+            if v > OUTLIER_RATIO.powi(2) * m {
+                continue;
+            }
+            let w = n / (m * m);
+            sw += w;
+            sx += w * x;
+            sy += w * v;
+            sxx += w * x * x;
+            sxy += w * x * v;
+            used += 1;
+        }
+        if used < MIN_MODEL_FRAMES || sw <= 0.0 {
+            return constant;
+        }
+        let det = sw * sxx - sx * sx;
+        let (mut a, mut b) = if det > 1e-12 * sw * sxx {
+            ((sxx * sy - sx * sxy) / det, (sw * sxy - sx * sy) / det)
+        } else {
+            (sy / sw, 0.0)
+        };
+        if b < 0.0 {
+            (a, b) = (sy / sw, 0.0);
+        } else if a < 0.0 {
+            (a, b) = (0.0, if sxx > 0.0 { sxy / sxx } else { 0.0 });
+        }
+        model = FrameNoiseModel {
+            constant_kpa: a.max(0.0).sqrt() * 1e-3,
+            fraction_of_frame_peak: b.max(0.0).sqrt(),
+            frames_fitted: used,
+        };
+    }
+    model
+}
+
 /// The noise SD of `measured` over `frames` (in order) and `cells`, Pa, and the differences
 /// used ([module docs](self)); `threshold_pa` is the sensor's smallest positive reading.
 #[must_use]
@@ -145,7 +287,8 @@ pub fn noise_sd_pa(
     }
 }
 
-/// [`DataNoise`] of `measured`: the SD over `all_frames`, the floor over `held_frames`.
+/// [`DataNoise`] of `measured`: the SD and its frame model over `all_frames`, the floor over
+/// `held_frames`.
 #[must_use]
 pub fn data_noise(
     measured: &MapSeries,
@@ -155,14 +298,82 @@ pub fn data_noise(
     threshold_pa: f64,
 ) -> DataNoise {
     let (sd_pa, differences) = noise_sd_pa(measured, all_frames, cells, threshold_pa);
+    let mut first = second_differences(measured, all_frames, cells, 0.0);
+    let censor_pa = threshold_pa + 3.0 * mad_sigma(&mut first);
+    let estimates = frame_variances(measured, all_frames, cells, censor_pa);
+    let frame_model = fit_frame_model(measured, &estimates, sd_pa);
+    let last = all_frames.iter().copied().max().map_or(0, |f| f + 1);
+    let mut frame_sd_pa = vec![0.0; last];
+    for &f in all_frames {
+        frame_sd_pa[f] = if frame_model.frames_fitted > 0 {
+            frame_model.sd_pa(frame_peak_pa(measured, f))
+        } else {
+            sd_pa
+        };
+    }
+    let floor = floor_terms(
+        measured,
+        all_frames,
+        held_frames,
+        cells,
+        threshold_pa,
+        |f| frame_sd_pa.get(f).copied().unwrap_or(sd_pa),
+    );
+    let (loaded, total, ms, loaded_var) =
+        (floor.loaded, floor.total, floor.sum_sq, floor.loaded_var);
+    let loaded_share = loaded as f64 / total.max(1) as f64;
+    let sd_kpa = if frame_model.frames_fitted > 0 && loaded > 0 {
+        (loaded_var / loaded as f64).sqrt() * 1e-3
+    } else {
+        sd_pa * 1e-3
+    };
+    DataNoise {
+        sd_kpa,
+        frame_model,
+        frame_sd_pa,
+        floor_kpa: (ms / total.max(1) as f64).sqrt() * 1e-3,
+        differences,
+        loaded_share,
+        method: "temporal 5-point difference, MAD, per frame as s0 + r x frame peak (in quadrature); floor through the threshold",
+    }
+}
+
+/// Sums over the `held_frames` x `cells` cell-frames for the floor at the SD `sigma(frame)`.
+struct FloorTerms {
+    /// Cell-frames with a positive reading.
+    loaded: usize,
+    /// All cell-frames.
+    total: usize,
+    /// Sum of [`expected_square_pa2`], Pa^2.
+    sum_sq: f64,
+    /// Sum of `sigma^2` over the loaded cell-frames, Pa^2.
+    loaded_var: f64,
+}
+
+fn floor_terms(
+    measured: &MapSeries,
+    all_frames: &[usize],
+    held_frames: &[usize],
+    cells: &[usize],
+    threshold_pa: f64,
+    sigma: impl Fn(usize) -> f64,
+) -> FloorTerms {
     let n = measured.rows * measured.cols;
     let at = |f: usize, i: usize| measured.frames_pa.get(f * n + i).copied();
-    let (mut loaded, mut total, mut ms) = (0usize, 0usize, 0.0f64);
+    let mut t = FloorTerms {
+        loaded: 0,
+        total: 0,
+        sum_sq: 0.0,
+        loaded_var: 0.0,
+    };
     for &f in held_frames {
+        let sigma = sigma(f);
         for &i in cells {
-            total += 1;
-            let m = at(f, i).unwrap_or(0.0);
-            loaded += usize::from(m > 0.0);
+            t.total += 1;
+            if at(f, i).unwrap_or(0.0) > 0.0 {
+                t.loaded += 1;
+                t.loaded_var += sigma * sigma;
+            }
             // The loading, estimated by the mean of the three readings around `f`.
             let window: Vec<f64> = [f.checked_sub(1), Some(f), Some(f + 1)]
                 .into_iter()
@@ -171,17 +382,10 @@ pub fn data_noise(
                 .filter_map(|g| at(g, i))
                 .collect();
             let p = window.iter().sum::<f64>() / window.len().max(1) as f64;
-            ms += expected_square_pa2(p, sd_pa, threshold_pa);
+            t.sum_sq += expected_square_pa2(p, sigma, threshold_pa);
         }
     }
-    let loaded_share = loaded as f64 / total.max(1) as f64;
-    DataNoise {
-        sd_kpa: sd_pa * 1e-3,
-        floor_kpa: (ms / total.max(1) as f64).sqrt() * 1e-3,
-        differences,
-        loaded_share,
-        method: "temporal 5-point difference, MAD; floor through the threshold",
-    }
+    t
 }
 
 /// The expected square of `read(p) - read(p + e)`, `e ~ N(0, sigma^2)`, `read(x) = x` for
@@ -269,12 +473,12 @@ mod tests {
     /// 150 kPa whose centre and height change slowly), read with white noise of SD 3 kPa and a
     /// 5 kPa threshold. The SD comes back within 10 %: about 12 000 differences give a MAD
     /// standard error near 1.5 %, and the signal's curvature and the censoring add a few %.
-    #[test]
-    fn recovers_a_known_noise_sd() {
+    /// The moving blob of [`recovers_a_known_noise_sd`], its noise SD `sd(peak)` for a frame
+    /// whose loading peaks at `peak` Pa, read through the threshold `theta`.
+    fn blob(seed: u64, theta: f64, sd: impl Fn(f64) -> f64) -> MapSeries {
         let (rows, cols, frames) = (30usize, 12usize, 120usize);
         let n = rows * cols;
-        let mut rng = stancelab_synth::Rng::new(3);
-        let (sd, theta) = (3e3, 5e3);
+        let mut rng = stancelab_synth::Rng::new(seed);
         let mut values = vec![0.0; frames * n];
         for f in 0..frames {
             let t = f as f64 / frames as f64;
@@ -284,12 +488,12 @@ mod tests {
                 for c in 0..cols {
                     let q =
                         libm::exp((r as f64 - r0).powi(2) / 30.0 + (c as f64 - c0).powi(2) / 8.0);
-                    let v = peak / q + sd * rng.normal();
+                    let v = peak / q + sd(peak) * rng.normal();
                     values[f * n + r * cols + c] = if v < theta { 0.0 } else { v };
                 }
             }
         }
-        let measured = MapSeries {
+        MapSeries {
             rows,
             cols,
             row_pitch_m: 0.005,
@@ -299,9 +503,15 @@ mod tests {
             start_time_s: 0.0,
             sensor_mask: vec![true; n],
             frames_pa: values,
-        };
-        let all: Vec<usize> = (0..frames).collect();
-        let cells: Vec<usize> = (0..n).collect();
+        }
+    }
+
+    #[test]
+    fn recovers_a_known_noise_sd() {
+        let (sd, theta) = (3e3, 5e3);
+        let measured = blob(3, theta, |_| sd);
+        let all: Vec<usize> = (0..measured.frame_count()).collect();
+        let cells: Vec<usize> = (0..measured.cells()).collect();
         let (est, used) = noise_sd_pa(&measured, &all, &cells, theta);
         eprintln!("estimated {est:.0} Pa from {used} differences (truth {sd:.0} Pa)");
         assert!(used > 2_000, "{used} differences");
@@ -311,6 +521,57 @@ mod tests {
         );
         let noise = data_noise(&measured, &all, &all, &cells, theta);
         assert!(noise.floor_kpa < noise.sd_kpa && noise.floor_kpa > 0.0);
+        // A constant SD: the frame model's share of the peak stays near 0 and its SD near 3 kPa
+        // in every frame (the peak of 150 kPa would add 1.5 kPa at a share of 1 %).
+        let m = noise.frame_model;
+        eprintln!("constant noise: {m:?}");
+        assert!(m.frames_fitted >= MIN_MODEL_FRAMES, "{m:?}");
+        assert!(m.fraction_of_frame_peak < 0.01, "{m:?}");
+        for sd_f in noise.frame_sd_pa {
+            assert!((sd_f / sd - 1.0).abs() < 0.15, "{sd_f} Pa against {sd}");
+        }
+    }
+
+    /// Noise of SD 4 % of the frame's peak (the foreign generator's sensor): the frame model
+    /// finds the share within 15 % and a constant part under 1.5 kPa (the share gives 6 kPa at
+    /// the 150 kPa peak; the highest reading carries noise too), each frame's SD follows the
+    /// truth within 20 %, and the floor is above the constant SD's (which the small mid-stance
+    /// noise of most frames pulls down).
+    #[test]
+    fn follows_noise_that_is_a_share_of_the_frame_peak() {
+        let theta = 5e3;
+        let share = 0.04;
+        let measured = blob(5, theta, |peak| share * peak);
+        let all: Vec<usize> = (0..measured.frame_count()).collect();
+        let cells: Vec<usize> = (0..measured.cells()).collect();
+        let noise = data_noise(&measured, &all, &all, &cells, theta);
+        let m = noise.frame_model;
+        eprintln!(
+            "noise at {share} of the peak: {m:?}, floor {:.2} kPa",
+            noise.floor_kpa
+        );
+        assert!(
+            (m.fraction_of_frame_peak / share - 1.0).abs() < 0.15,
+            "{m:?}"
+        );
+        assert!(m.constant_kpa < 1.5, "{m:?}");
+        for f in all.iter().copied().filter(|f| (20..100).contains(f)) {
+            let t = f as f64 / 120.0;
+            let truth = share * 150e3 * libm::sin(std::f64::consts::PI * t).max(0.1);
+            let got = noise.frame_sd_pa[f];
+            assert!(
+                (got / truth - 1.0).abs() < 0.2,
+                "frame {f}: {got} Pa against {truth}"
+            );
+        }
+        let (constant, _) = noise_sd_pa(&measured, &all, &cells, theta);
+        let flat = floor_terms(&measured, &all, &all, &cells, theta, |_| constant);
+        let flat_kpa = (flat.sum_sq / flat.total as f64).sqrt() * 1e-3;
+        assert!(
+            noise.floor_kpa > flat_kpa,
+            "{} against {flat_kpa}",
+            noise.floor_kpa
+        );
     }
 
     /// Exact enumeration: all 6 blocks better gives 1/64; no difference gives 1; the Monte

@@ -120,6 +120,28 @@ pub fn fit_shape(
     fit(forward, objective, &model, &current.effects, &starts, lm)
 }
 
+/// `current` with its relief refined by `passes` node-by-node passes (`refine_relief`) with
+/// its effects in, then `k` and the effects' parameters refitted: how a candidate effect is
+/// judged against a relief fitted without it, at a few simulations per pass instead of a whole
+/// [`fit_shape`]. `current` itself when it has no relief.
+///
+/// # Errors
+/// As [`fit_shape`].
+pub fn touch_up_relief(
+    forward: &Forward<'_>,
+    objective: &Objective,
+    current: &Calibration,
+    passes: usize,
+    lm: &LmOptions,
+) -> Result<Calibration, DiagnoseError> {
+    if current.model.relief.is_none() || passes == 0 {
+        return Ok(current.clone());
+    }
+    let model = refine_relief(forward, objective, current.model.clone(), passes)?;
+    let starts = starts_for(&model, &current.effects, objective.max_measured_pa);
+    fit(forward, objective, &model, &current.effects, &starts, lm)
+}
+
 /// The smooth basis of the relief: Gaussian bumps of SD half the spacing centred on a
 /// `spacing_m` grid over the sole's outline (the centres within half a spacing of it), each
 /// sampled at the nodes of `relief` (row-major node weights per bump, the small ones dropped).
@@ -228,7 +250,7 @@ fn fit_basis(
 ///
 /// # Errors
 /// The pipeline's, for a model it cannot simulate.
-fn refine_relief(
+pub(crate) fn refine_relief(
     forward: &Forward<'_>,
     objective: &Objective,
     mut model: ModelConfig,
