@@ -272,9 +272,10 @@ pub struct Diagnosis {
     pub base: Calibration,
     /// The shape calibration ([`SoleShape::Personalised`]), when the parametric sole left a
     /// misfit above the floor that no effect explained: `k` and the personal relief fitted
-    /// together on the model of that moment (`steps` named before it are in it). The search
-    /// went on from it when it lowered the held-out error; otherwise the model stayed on the
-    /// parametric sole (`final_model` has no relief).
+    /// together on the model of that moment without the effects named before it (they are
+    /// named again only if they pass again on it, else [`Diagnosis::withdrawn`]). The search
+    /// went on from it when it lowered the held-out error of the model with them; otherwise the
+    /// model stayed on the parametric sole (`final_model` has no relief).
     pub personalised: Option<Calibration>,
     /// The personal outline ([`SoleShape::Personalised`]): when the parametric sole left a
     /// misfit above the floor that no effect explained, the sole's plan fitted to the measured
