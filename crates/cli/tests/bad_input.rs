@@ -3,6 +3,8 @@
 // The CLI's tests write the files the binary reads and read back what it writes.
 #![allow(clippy::disallowed_methods, clippy::disallowed_types)]
 
+mod common;
+use common::stancelab as run;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -152,19 +154,6 @@ fn bad_law_parameters_say_what_is_allowed() {
 fn missing_file() {
     let (code, err) = contact(Path::new("/nonexistent/foot.stl"), &good_poses(), &[]);
     assert_error(code, &err, &["/nonexistent/foot.stl"]);
-}
-
-/// Runs the CLI with `args` and returns (exit code, stdout, stderr).
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_stancelab"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 #[test]

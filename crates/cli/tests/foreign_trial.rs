@@ -4,25 +4,14 @@
 // The CLI's tests write the files the binary reads and read back what it writes.
 #![allow(clippy::disallowed_methods, clippy::disallowed_types)]
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+use common::stancelab;
+use std::path::PathBuf;
 
 fn fixture(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../tests/peer/foreign/fixtures/seed100_none")
+    stancelab_testdata::workspace_dir()
+        .join("tests/peer/foreign/fixtures/seed100_none")
         .join(name)
-}
-
-fn stancelab(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_stancelab"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 /// On this foot (another outline, relief and tissue than the model's) the parametric sole's

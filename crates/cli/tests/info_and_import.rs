@@ -3,8 +3,9 @@
 // The CLI's tests write the files the binary reads and read back what it writes.
 #![allow(clippy::disallowed_methods, clippy::disallowed_types)]
 
+mod common;
+use common::stancelab;
 use std::path::PathBuf;
-use std::process::Command;
 
 use serde_json::Value;
 
@@ -17,19 +18,6 @@ fn scratch(name: &str) -> PathBuf {
         std::env::temp_dir().join(format!("stancelab-info-and-import-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
-}
-
-/// Runs the binary: (exit code, stdout, stderr).
-fn stancelab(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_stancelab"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 fn json(args: &[&str]) -> Value {

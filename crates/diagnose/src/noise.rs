@@ -107,7 +107,7 @@ impl FrameNoiseModel {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct DataNoise {
     /// Noise SD per reading, kPa: the root mean square of the frames' SDs over the held-out
-    /// cell-frames with a positive reading (the constant SD when the model has none).
+    /// cell-frames with a positive reading (the constant SD when none has one).
     pub sd_kpa: f64,
     /// How the SD follows the frame's highest reading.
     pub frame_model: FrameNoiseModel,
@@ -277,13 +277,26 @@ pub fn noise_sd_pa(
     cells: &[usize],
     threshold_pa: f64,
 ) -> (f64, usize) {
+    let (sd_pa, used, _) = constant_sd(measured, frames, cells, threshold_pa);
+    (sd_pa, used)
+}
+
+/// [`noise_sd_pa`]'s SD and differences, with the censoring-safe floor of its second pass
+/// (`threshold + 3 sigma_0`), Pa.
+fn constant_sd(
+    measured: &MapSeries,
+    frames: &[usize],
+    cells: &[usize],
+    threshold_pa: f64,
+) -> (f64, usize, f64) {
     let mut first = second_differences(measured, frames, cells, 0.0);
     let sigma0 = mad_sigma(&mut first);
-    let mut second = second_differences(measured, frames, cells, threshold_pa + 3.0 * sigma0);
+    let censor_pa = threshold_pa + 3.0 * sigma0;
+    let mut second = second_differences(measured, frames, cells, censor_pa);
     if second.len() >= MIN_DIFFERENCES {
-        (mad_sigma(&mut second), second.len())
+        (mad_sigma(&mut second), second.len(), censor_pa)
     } else {
-        (sigma0, first.len())
+        (sigma0, first.len(), censor_pa)
     }
 }
 
@@ -297,19 +310,14 @@ pub fn data_noise(
     cells: &[usize],
     threshold_pa: f64,
 ) -> DataNoise {
-    let (sd_pa, differences) = noise_sd_pa(measured, all_frames, cells, threshold_pa);
-    let mut first = second_differences(measured, all_frames, cells, 0.0);
-    let censor_pa = threshold_pa + 3.0 * mad_sigma(&mut first);
+    let (sd_pa, differences, censor_pa) = constant_sd(measured, all_frames, cells, threshold_pa);
     let estimates = frame_variances(measured, all_frames, cells, censor_pa);
+    // Without frames to fit, the model is the constant SD (`r = 0`).
     let frame_model = fit_frame_model(measured, &estimates, sd_pa);
     let last = all_frames.iter().copied().max().map_or(0, |f| f + 1);
     let mut frame_sd_pa = vec![0.0; last];
     for &f in all_frames {
-        frame_sd_pa[f] = if frame_model.frames_fitted > 0 {
-            frame_model.sd_pa(frame_peak_pa(measured, f))
-        } else {
-            sd_pa
-        };
+        frame_sd_pa[f] = frame_model.sd_pa(frame_peak_pa(measured, f));
     }
     let floor = floor_terms(
         measured,
@@ -322,7 +330,7 @@ pub fn data_noise(
     let (loaded, total, ms, loaded_var) =
         (floor.loaded, floor.total, floor.sum_sq, floor.loaded_var);
     let loaded_share = loaded as f64 / total.max(1) as f64;
-    let sd_kpa = if frame_model.frames_fitted > 0 && loaded > 0 {
+    let sd_kpa = if loaded > 0 {
         (loaded_var / loaded as f64).sqrt() * 1e-3
     } else {
         sd_pa * 1e-3
